@@ -96,3 +96,19 @@ def test_make_otg_scl_c_runs_cycles_identical_to_scl():
             out.pass_to_input(otg.input)
     assert results[0] == results[1]
     assert results[1][-1][0] == int(ruckig.Result.Finished)
+
+
+def test_the_twin_on_scl_c_gives_the_golden_records_of_scl():
+    """Every shipped scenario and variant the golden digests pin on "scl" (tests/twin/test_loop_golden.py),
+    run on "scl-c": the same records (the OTG input through the FB's own SclInput included) bit for bit."""
+    sys.path.insert(0, str(REPO / "tests" / "twin"))
+    import json
+
+    from loop_digest import backends_of, cases, digest
+
+    golden = json.loads((REPO / "tests" / "twin" / "golden_loop_digests.json").read_text())
+    runs = {name: (path, overrides) for name, (path, overrides, otg) in cases(REPO / "scenarios").items()
+            if otg == "scl" and "ruckig" in backends_of(path)}   # a scenario's own SCL program runs on "scl" only
+    assert len(runs) >= 15
+    different = [name for name, (path, overrides) in sorted(runs.items()) if digest(path, "scl-c", overrides) != golden[name]]
+    assert different == []

@@ -3,8 +3,9 @@
 "scl" runs the transpiled SCL on the transpiler's Python backend, "scl-c" on its C backend (the same results
 bit for bit; without a C compiler it says so on stderr and runs the Python backend).
 `make_otg(name, dofs, cycle_time)` returns an `Otg`: an object with `ruckig.Ruckig`'s
-`update(input, output) -> ruckig.Result` surface, the `ruckig.InputParameter` it reads and the output
-object it writes (`new_position` … `new_jerk`, `time`, `new_calculation`, `pass_to_input`).
+`update(input, output) -> ruckig.Result` surface, the input it reads (a `ruckig.InputParameter`; for the SCL
+backends the FB's own `SclInput`, whose fields live in the FB) and the output object it writes
+(`new_position` … `new_jerk`, `time`, `new_calculation`, `pass_to_input`).
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import ruckig
+
+from twin.otg.contract import OtgInput
 
 BACKENDS = ("scl", "scl-c", "ruckig")
 
@@ -34,7 +37,7 @@ class Otg:
 
     name: str
     otg: Any
-    input: ruckig.InputParameter
+    input: OtgInput
     output: Any
 
     last_error: str = ""
@@ -90,10 +93,10 @@ def make_otg(name: str, dofs: int, cycle_time: float, instrument: bool = False) 
         return Otg(name, ruckig.Ruckig(dofs, cycle_time), ruckig.InputParameter(dofs), ruckig.OutputParameter(dofs))
     if name in ("scl", "scl-c"):
         try:
-            from twin.otg import OutputParameter, SclRuckig
+            from twin.otg import SclRuckig
 
             otg = SclRuckig(dofs, cycle_time, instrument=instrument, backend="c" if name == "scl-c" else "python")
         except Exception as exc:  # missing module, or SCL sources that do not load
             raise OtgUnavailable(f"the SCL OTG backend is not available: {type(exc).__name__}: {exc}") from None
-        return Otg(name, otg, ruckig.InputParameter(dofs), OutputParameter(dofs), own_stop=True)
+        return Otg(name, otg, otg.input, otg.output, own_stop=True)
     raise OtgUnavailable(f"unknown OTG backend {name!r} (choose from {', '.join(BACKENDS)})")

@@ -33,7 +33,7 @@ def bench_cases_source(dofs: int, seed: int, scl_paths: tuple[str, ...] | None =
     default = otg.program.new("typeRuckigInput").raw
     lines = []
     for index, case in enumerate(corpus_cases(dofs, BENCH_CASES, seed)):
-        otg._write_input(case.input)
+        otg.input.copy_from(case.input)
         raw = otg.fb.raw.input
         prefix = f"   cases[{index}]"
         lines.append(f"   // case {index}: {case.kind}")

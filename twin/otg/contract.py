@@ -2,8 +2,8 @@
 the input and output, their plain-dict form (`CycleRecord.otg_input` / `otg_output`, the logs), and
 the `OtgBackend` protocol both backends implement.
 
-Keys are the attribute names of `ruckig.InputParameter` / `ruckig.OutputParameter`; both backends
-read the same `ruckig.InputParameter`, so a logged input can be fed back to either.
+Keys are the attribute names of `ruckig.InputParameter` / `ruckig.OutputParameter`; the SCL backends'
+inputs and outputs (twin.otg.params) have the same attributes, so a logged input can be fed back to either.
 """
 
 from __future__ import annotations
@@ -40,24 +40,29 @@ def dof_max() -> int:
     raise LookupError("RUCKIG_DOF_MAX is missing from scl/RuckigUserConstants.csv")
 
 
+# An OTG input: a `ruckig.InputParameter` or an object with its attributes (twin.otg.params.SclInput,
+# twin.otg.groups.GroupedInput); typed loosely, as the binding's properties are generated.
+OtgInput = Any
+
+
 class OtgView(Protocol):
     """What a recorder reads of the OTG a PLC program drives: its name, its input as the OTG saw it
-    (a `ruckig.InputParameter`), its output (time, new_calculation, trajectory.duration)."""
+    (`OtgInput`), its output (time, new_calculation, trajectory.duration)."""
 
     name: str
 
     @property
-    def input(self) -> ruckig.InputParameter: ...
+    def input(self) -> OtgInput: ...
 
     @property
     def output(self) -> Any: ...
 
 
 class OtgBackend(OtgView, Protocol):
-    """One OTG instance behind the surface of `ruckig.Ruckig`: `input` (a `ruckig.InputParameter`) is
-    what the PLC program writes, `update()` is one PLC cycle's call, `output` what it wrote."""
+    """One OTG instance behind the surface of `ruckig.Ruckig`: `input` (`OtgInput`) is what the PLC
+    program writes, `update()` is one PLC cycle's call, `output` what it wrote."""
 
-    input: ruckig.InputParameter
+    input: OtgInput
     output: Any  # new_position … new_jerk, time, new_calculation, trajectory.duration, pass_to_input
     last_error: str  # the reason of the last failed update ("" when none)
 
@@ -107,13 +112,10 @@ INPUT_OPTIONAL_ENUM_VECTORS = {
     "per_dof_control_interface": ruckig.ControlInterface,
     "per_dof_synchronization": ruckig.Synchronization,
 }
-INPUT_KEYS = frozenset(
-    INPUT_VECTORS
-    + INPUT_OPTIONAL_VECTORS
-    + tuple(INPUT_ENUMS)
-    + tuple(INPUT_OPTIONAL_ENUM_VECTORS)
-    + ("enabled", "minimum_duration", "degrees_of_freedom")
-)
+# every field a caller sets, in the order `copy_input` sets them
+INPUT_FIELDS = (INPUT_VECTORS + INPUT_OPTIONAL_VECTORS + tuple(INPUT_ENUMS) + tuple(INPUT_OPTIONAL_ENUM_VECTORS)
+                + ("enabled", "minimum_duration"))
+INPUT_KEYS = frozenset(INPUT_FIELDS + ("degrees_of_freedom",))
 # ruckig's defaults for keys a caller may leave out
 INPUT_DEFAULT_LIMITS = {"min_position": float("-inf"), "max_position": float("inf")}
 
@@ -126,7 +128,7 @@ def enum_value(value: Any) -> int:
     return int(getattr(value, "value", value))
 
 
-def input_to_dict(inp: ruckig.InputParameter) -> dict[str, Any]:
+def input_to_dict(inp: OtgInput) -> dict[str, Any]:
     """Every field of a ruckig input the community version reads, enums as ints."""
     record: dict[str, Any] = {name: list(getattr(inp, name)) for name in INPUT_VECTORS}
     for name in INPUT_OPTIONAL_VECTORS:
@@ -142,7 +144,7 @@ def input_to_dict(inp: ruckig.InputParameter) -> dict[str, Any]:
     return record
 
 
-def static_input_fields(inp: ruckig.InputParameter) -> dict[str, Any]:
+def static_input_fields(inp: OtgInput) -> dict[str, Any]:
     """Every input field except the current state (what changes only when the PLC program commands)."""
     return {
         "max_velocity": list(inp.max_velocity),
@@ -188,8 +190,14 @@ def output_to_dict(output: Any) -> dict[str, Any]:
     }
 
 
-def set_input(inp: ruckig.InputParameter, record: dict[str, Any]) -> None:
-    """Write a logged input (as decoded by `twin.logging.reader`) into a ruckig input."""
+def copy_input(source: OtgInput, target: OtgInput) -> None:
+    """Every field of one input into another of the same DoFs (either kind)."""
+    for name in INPUT_FIELDS:
+        setattr(target, name, getattr(source, name))
+
+
+def set_input(inp: OtgInput, record: dict[str, Any]) -> None:
+    """Write a logged input (as decoded by `twin.logging.reader`) into an input."""
     for name in INPUT_VECTORS:
         setattr(inp, name, [float(v) for v in record[name]])
     for name in INPUT_OPTIONAL_VECTORS:

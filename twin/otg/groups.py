@@ -1,8 +1,9 @@
 """Several OTG instances behind one `OtgBackend`: each group of axes (e.g. a dual-drive gantry's X/Y
 and an independent Z) has an OTG FB of its own, planned and synchronized on its own.
 
-The PLC program writes the full-width input (all axes); each `update` copies every group's slice
-into that group's OTG, calls them in order and merges their outputs back into full-width lists. The
+The PLC program writes the full-width input (all axes), which writes each group's slice into that
+group's OTG input as it is set; each `update` calls the groups' OTGs in order and merges their outputs
+back into full-width lists. The
 merged result is the worst of the groups' (an error if any failed, `Working` while any works,
 `Finished` once all are)."""
 
@@ -13,15 +14,67 @@ from collections.abc import Sequence
 import ruckig
 
 from twin.otg.backends import make_otg
-from twin.otg.contract import OtgBackend
+from twin.otg.contract import (
+    INPUT_ENUMS,
+    INPUT_OPTIONAL_ENUM_VECTORS,
+    INPUT_OPTIONAL_VECTORS,
+    INPUT_VECTORS,
+    OtgBackend,
+)
 
 WORKING = int(ruckig.Result.Working)
 
-_VECTORS = ("current_position", "current_velocity", "current_acceleration", "target_position", "target_velocity",
-            "target_acceleration", "max_velocity", "max_acceleration", "max_jerk", "min_position", "max_position",
-            "enabled")
-_OPTIONAL_VECTORS = ("min_velocity", "min_acceleration", "per_dof_control_interface", "per_dof_synchronization")
-_SCALARS = ("control_interface", "synchronization", "duration_discretization", "minimum_duration")
+# the fields of one value per axis (a list; optional ones may be None) and the scalars, from the contract
+_PER_AXIS = INPUT_VECTORS + INPUT_OPTIONAL_VECTORS + tuple(INPUT_OPTIONAL_ENUM_VECTORS) + ("enabled",)
+_SCALARS = tuple(INPUT_ENUMS) + ("minimum_duration",)
+
+
+def _per_axis(name: str) -> property:
+    """Set: each group's slice into its OTG's input at once. Get: the groups' values merged (a new list)."""
+
+    def fget(self):
+        merged: list = [None] * self.degrees_of_freedom
+        for axes, otg in self._groups:
+            values = getattr(otg.input, name)
+            if values is None:
+                return None
+            for k, i in enumerate(axes):
+                merged[i] = values[k]
+        return merged
+
+    def fset(self, values):
+        if values is not None and len(values) != self.degrees_of_freedom:
+            raise ValueError(f"{name}: {self.degrees_of_freedom} values expected (one per axis), got {len(values)}")
+        for axes, otg in self._groups:
+            setattr(otg.input, name, None if values is None else [values[i] for i in axes])
+    return property(fget, fset)
+
+
+def _scalar(name: str) -> property:
+    """The same value in every group's input."""
+
+    def fget(self):
+        return getattr(self._groups[0][1].input, name)
+
+    def fset(self, value):
+        for _, otg in self._groups:
+            setattr(otg.input, name, value)
+    return property(fget, fset)
+
+
+class GroupedInput:
+    """The input of all axes (the attributes of `ruckig.InputParameter`) over the groups' own inputs: a
+    field set here is written into each group's input at once (for the SCL backends straight into the FB)."""
+
+    def __init__(self, dofs: int, groups: list[tuple[list[int], OtgBackend]]):
+        self.degrees_of_freedom = dofs
+        self._groups = groups
+
+
+for _name in _PER_AXIS:
+    setattr(GroupedInput, _name, _per_axis(_name))
+for _name in _SCALARS:
+    setattr(GroupedInput, _name, _scalar(_name))
 
 
 class _Trajectory:
@@ -32,7 +85,7 @@ class _Trajectory:
 class GroupedOutput:
     """The groups' outputs as one `ruckig.OutputParameter`-like object of all axes."""
 
-    def __init__(self, dofs: int):
+    def __init__(self, dofs: int, inp: GroupedInput, groups: list[tuple[list[int], OtgBackend]]):
         self.new_position = [0.0] * dofs
         self.new_velocity = [0.0] * dofs
         self.new_acceleration = [0.0] * dofs
@@ -41,8 +94,14 @@ class GroupedOutput:
         self.new_calculation = False  # any group planned anew
         self.status = 0
         self.trajectory = _Trajectory()  # duration: the longest group's [s]
+        self._input, self._groups = inp, groups
 
-    def pass_to_input(self, inp: ruckig.InputParameter) -> None:
+    def pass_to_input(self, inp) -> None:
+        """The new state as `inp`'s current state: each group's own `pass_to_input` for the grouped input."""
+        if inp is self._input:
+            for _, otg in self._groups:
+                otg.output.pass_to_input(otg.input)
+            return
         inp.current_position = self.new_position
         inp.current_velocity = self.new_velocity
         inp.current_acceleration = self.new_acceleration
@@ -54,8 +113,8 @@ class GroupedOtg:
     def __init__(self, name: str, dofs: int, groups: Sequence[tuple[Sequence[int], OtgBackend]]):
         self.name = name
         self.groups = [(list(axes), otg) for axes, otg in groups]
-        self.input = ruckig.InputParameter(dofs)
-        self.output = GroupedOutput(dofs)
+        self.input = GroupedInput(dofs, self.groups)
+        self.output = GroupedOutput(dofs, self.input, self.groups)
         self.last_error = ""
         self._worst: OtgBackend = self.groups[0][1]
 
@@ -80,35 +139,22 @@ class GroupedOtg:
         return self._worst.status(result)
 
     def update(self) -> int:
-        inp, out = self.input, self.output
-        vectors = {name: getattr(inp, name) for name in _VECTORS}
-        optional = {name: getattr(inp, name) for name in _OPTIONAL_VECTORS}
-        scalars = {name: getattr(inp, name) for name in _SCALARS}
+        out = self.output
         worst: tuple[int, OtgBackend] | None = None
         errors = []
         new_calculation, duration = False, 0.0
-        dofs = len(vectors["current_position"])
+        dofs = self.input.degrees_of_freedom
         merged = [[0.0] * dofs for _ in range(4)]  # fresh lists: last cycle's setpoints stay as they were
-        position, velocity, acceleration, jerk = merged
         for n, (axes, otg) in enumerate(self.groups):
-            sub = otg.input
-            for name, values in vectors.items():
-                setattr(sub, name, [values[i] for i in axes])
-            for name, values in optional.items():
-                setattr(sub, name, None if values is None else [values[i] for i in axes])
-            for name, value in scalars.items():
-                setattr(sub, name, value)
             result = otg.update()
             if otg.last_error:
                 errors.append(f"group {n + 1}: {otg.last_error}")
             if worst is None or _worse(result, worst[0]):
                 worst = (result, otg)
             o = otg.output
-            for k, i in enumerate(axes):
-                position[i] = o.new_position[k]
-                velocity[i] = o.new_velocity[k]
-                acceleration[i] = o.new_acceleration[k]
-                jerk[i] = o.new_jerk[k]
+            for target, values in zip(merged, (o.new_position, o.new_velocity, o.new_acceleration, o.new_jerk)):
+                for k, i in enumerate(axes):
+                    target[i] = values[k]
             new_calculation = new_calculation or bool(o.new_calculation)
             duration = max(duration, float(o.trajectory.duration))
         assert worst is not None

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import ruckig
 
+from twin.otg.params import CMemory, ListMemory, SclInput, SclOutput
 from twin.resources import scl_sources
 
 # Status words of "RuckigConst" (scl/RuckigConst.db), by name.
@@ -31,6 +32,9 @@ _EXECUTION_RESULTS = {
     0x8605: ruckig.Result.ErrorPositionalLimits,
     0x8606: ruckig.Result.ErrorPositionalLimits,
 }
+
+
+_WORKING = ruckig.Result.Working
 
 
 def result_of_status(status: int, done: bool) -> ruckig.Result:
@@ -57,7 +61,8 @@ class Trajectory:
 
 
 class OutputParameter:
-    """Mirror of `ruckig.OutputParameter` filled by `SclRuckig.update`."""
+    """Mirror of `ruckig.OutputParameter` of its own, filled by `SclRuckig.update` (a copy of `SclRuckig.output`,
+    which needs no copy)."""
 
     def __init__(self, dofs: int):
         self.degrees_of_freedom = dofs
@@ -71,24 +76,25 @@ class OutputParameter:
         self.status = 0
         self.trajectory = Trajectory(dofs)
 
-    def pass_to_input(self, inp: ruckig.InputParameter) -> None:
+    def fill(self, fb: SclOutput) -> None:
+        """Copy the FB's output of the last update (the trajectory's fields only when they can change: a new
+        trajectory, or the stop after an error)."""
+        self.new_position, self.new_velocity = fb.new_position, fb.new_velocity
+        self.new_acceleration, self.new_jerk = fb.new_acceleration, fb.new_jerk
+        self.time = fb.time
+        self.new_calculation = fb.new_calculation
+        status = self.status = fb.status
+        if self.new_calculation or status & 0x8000:
+            self.recalculation_count = fb.recalculation_count
+            traj, source = self.trajectory, fb.trajectory
+            traj.duration = source.duration
+            traj.independent_min_durations = source.independent_min_durations
+            traj.position_min, traj.position_max = source.position_min, source.position_max
+
+    def pass_to_input(self, inp) -> None:
         inp.current_position = self.new_position
         inp.current_velocity = self.new_velocity
         inp.current_acceleration = self.new_acceleration
-
-
-_ARRAY_FIELDS = ("currentPosition", "currentVelocity", "currentAcceleration", "targetPosition", "targetVelocity",
-                 "targetAcceleration", "maxVelocity", "maxAcceleration", "maxJerk", "disabled")
-_OPTIONAL_FIELDS = (("useMinVelocity", "minVelocity"), ("useMinAcceleration", "minAcceleration"),
-                    ("usePerDofControlInterface", "perDofControlInterface"),
-                    ("usePerDofSynchronization", "perDofSynchronization"))
-_SETPOINT_FIELDS = ("newPosition", "newVelocity", "newAcceleration", "newJerk")
-_LREAL_MAX = 1.7976931348623157e308  # SCL has no infinity literal: an open side of a position window
-_INF = float("inf")
-# The FB's Int of each ruckig enumeration member (a dict lookup is cheaper than the binding's `.value`).
-_ENUM_VALUES = {member: member.value for enum in (ruckig.ControlInterface, ruckig.Synchronization,
-                                                   ruckig.DurationDiscretization)
-                for member in enum.__members__.values()}
 
 
 def _program(scl_paths: tuple[str, ...], temps: str, backend: str):
@@ -97,10 +103,6 @@ def _program(scl_paths: tuple[str, ...], temps: str, backend: str):
     from twin.transpiler import load_program
 
     return load_program(*scl_paths, temps=temps, backend=backend)
-
-
-def _head(values, n: int) -> list:
-    return values[:n]
 
 
 def _default_scl_paths() -> tuple[str, ...]:
@@ -141,22 +143,18 @@ class SclRuckig:
         self.program = (self._instrumented.program if self._instrumented is not None
                         else _program(paths, temps, backend))
         self.backend = self.program.backend
-        # the first n elements of a raw array as a list: a slice of the Python backend's list, a copy of C memory
-        self._head = getattr(self.program, "unpack", _head)
         self.last_counts: dict[str, int] = {}
         self.fb = self.program.instance("RuckigOtg")
-        # The hot path works on the generated objects (twin.transpiler's zero-copy `raw` access): flat lists for
-        # arrays, Python float/int/bool members, written in place.
+        # The FB's generated object (twin.transpiler's zero-copy `raw` access): its input and output are
+        # `input` and `output`, written and read in place.
         self._raw = self.fb.raw
-        raw_in = self._raw.input
-        raw_in.nDofs = dofs
-        self._arrays = [getattr(raw_in, name) for name in _ARRAY_FIELDS]
-        self._optional = [(flag, getattr(raw_in, name)) for flag, name in _OPTIONAL_FIELDS]
-        self._setpoints = [getattr(self._raw.output, name) for name in _SETPOINT_FIELDS]
+        self._raw.input.nDofs = dofs
         self._raw.cycleTime = float(delta_time)
-        self._position_window = (raw_in.minPosition, raw_in.maxPosition)
-        self._open_low, self._open_high = [-_INF] * dofs, [_INF] * dofs
-        self._run = self.fb.runner()
+        memory = CMemory(dofs, self.program) if self.backend == "c" else ListMemory(dofs)
+        self.input = SclInput(self._raw, memory)
+        self.output = SclOutput(self._raw, memory, self.input)
+        self._run = self.fb.runner() if self._instrumented is None else self._counted(self.fb.runner())
+        self._enabled, self._reset = False, False
         self.current_state_tolerance = current_state_tolerance
 
     @property
@@ -169,60 +167,24 @@ class SclRuckig:
 
     def reset(self) -> None:
         """Calculate anew in the next update, as `ruckig.Ruckig.reset`."""
-        self._raw.reset = True
+        self._raw.reset = self._reset = True
 
     def disable(self) -> None:
         """One FB call with enable FALSE: idle, setpoints kept; the next update plans anew."""
         raw = self._raw
         raw.enable, raw.reset = False, False
+        self._enabled = self._reset = False
         self.fb.run()
         raw.output.newCalculation = False
 
-    def _write_input(self, inp: ruckig.InputParameter) -> None:
-        n = self.degrees_of_freedom
-        (current_p, current_v, current_a, target_p, target_v, target_a, max_v, max_a, max_j,
-         disabled) = self._arrays
-        current_p[0:n] = inp.current_position
-        current_v[0:n] = inp.current_velocity
-        current_a[0:n] = inp.current_acceleration
-        target_p[0:n] = inp.target_position
-        target_v[0:n] = inp.target_velocity
-        target_a[0:n] = inp.target_acceleration
-        max_v[0:n] = inp.max_velocity
-        # ruckig's infinite acceleration/jerk limit is the FB's "0 = not limited" (docs/otg.md, Orders).
-        values = inp.max_acceleration
-        max_a[0:n] = [0.0 if x == _INF else x for x in values] if _INF in values else values
-        values = inp.max_jerk
-        max_j[0:n] = [0.0 if x == _INF else x for x in values] if _INF in values else values
-        disabled[0:n] = [not e for e in inp.enabled]
-        raw_in = self._raw.input
-        min_acceleration = inp.min_acceleration
-        if min_acceleration is not None and -_INF in min_acceleration:
-            min_acceleration = [0.0 if x == -_INF else x for x in min_acceleration]
-        (v_flag, min_v), (a_flag, min_a), (c_flag, per_dof_c), (s_flag, per_dof_s) = self._optional
-        values = inp.min_velocity
-        setattr(raw_in, v_flag, values is not None)
-        if values is not None:
-            min_v[0:n] = values
-        setattr(raw_in, a_flag, min_acceleration is not None)
-        if min_acceleration is not None:
-            min_a[0:n] = min_acceleration
-        for flag, target, values in ((c_flag, per_dof_c, inp.per_dof_control_interface),
-                                     (s_flag, per_dof_s, inp.per_dof_synchronization)):
-            setattr(raw_in, flag, values is not None)
-            if values is not None:
-                target[0:n] = [_ENUM_VALUES[x] for x in values]
-        low, high = inp.min_position, inp.max_position
-        limited = low != self._open_low or high != self._open_high
-        raw_in.usePositionLimits = limited
-        if limited:
-            self._position_window[0][0:n] = [max(x, -_LREAL_MAX) for x in low]
-            self._position_window[1][0:n] = [min(x, _LREAL_MAX) for x in high]
-        minimum_duration = inp.minimum_duration
-        raw_in.minimumDuration = -1.0 if minimum_duration is None else float(minimum_duration)
-        raw_in.controlInterface = _ENUM_VALUES[inp.control_interface]
-        raw_in.synchronization = _ENUM_VALUES[inp.synchronization]
-        raw_in.durationDiscretization = _ENUM_VALUES[inp.duration_discretization]
+    def _counted(self, run):
+        """`run` counting its operations into `last_counts`."""
+        def counted_run() -> None:
+            assert self._instrumented is not None
+            with self._instrumented.counting() as counted:
+                run()
+            self.last_counts = dict(counted.last_counts)
+        return counted_run
 
     def last_call_seconds(self, cpu: str) -> float:
         """Estimated execution time [s] of the last update on S7-1500 `cpu` (needs instrument=True)."""
@@ -232,34 +194,21 @@ class SclRuckig:
 
         return estimate_seconds(self.last_counts, cpu)
 
-    def update(self, inp: ruckig.InputParameter, out: OutputParameter) -> ruckig.Result:
-        self._write_input(inp)
+    def update(self, inp, out) -> ruckig.Result:
+        """One cycle. The fast path is `update(self.input, self.output)`; any other input (a
+        `ruckig.InputParameter`) is first copied into `self.input`, any other output (an `OutputParameter`)
+        filled from `self.output`."""
+        if inp is not self.input:
+            self.input.copy_from(inp)
         raw = self._raw
-        raw.enable = True
-        if self._instrumented is None:
-            self._run()
-        else:
-            with self._instrumented.counting() as counted:
-                self._run()
-            self.last_counts = dict(counted.last_counts)
-        raw.reset = False
-        o = raw.output
-        n = self.degrees_of_freedom
-        position, velocity, acceleration, jerk = self._setpoints
-        head = self._head
-        out.new_position = head(position, n)
-        out.new_velocity = head(velocity, n)
-        out.new_acceleration = head(acceleration, n)
-        out.new_jerk = head(jerk, n)
-        out.time = o.currentTime
-        out.new_calculation = o.newCalculation
+        if not self._enabled:
+            raw.enable = self._enabled = True
+        self._run()
+        if self._reset:
+            raw.reset = self._reset = False
+        if out is not self.output:
+            out.fill(self.output)
         status = raw.status
-        if out.new_calculation or status & 0x8000:  # a new trajectory, or the stop after an error
-            out.recalculation_count = o.recalculationCount
-            traj = out.trajectory
-            traj.duration = o.trajectoryDuration
-            traj.independent_min_durations = head(o.independentMinDurations, n)
-            traj.position_min = head(o.positionMin, n)
-            traj.position_max = head(o.positionMax, n)
-        out.status = status
+        if status == 0x7000:
+            return _WORKING
         return result_of_status(status, raw.done)

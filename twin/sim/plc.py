@@ -158,9 +158,8 @@ class SequenceProgram(PlcProgramSeat):
             if last_result >= 0:
                 self._report_error(t, result)
             sequencer.abort(t + self.cycle_time, f"OTG error {result}")
-        if result >= 0 or (otg.stops_on_error and _finite(out.new_position, out.new_velocity, out.new_acceleration,
-                                                           out.new_jerk)):
-            p, v, a, j = out.new_position, out.new_velocity, out.new_acceleration, out.new_jerk
+        p, v, a, j = out.new_position, out.new_velocity, out.new_acceleration, out.new_jerk  # each read is a copy
+        if result >= 0 or (otg.stops_on_error and _finite(p, v, a, j)):
             recalculated = out.new_calculation
             feedback.after_update(otg)
             self.current = [p, v, a]  # what pass_to_input wrote

@@ -17,6 +17,7 @@ from typing import Any
 
 import ruckig
 
+from twin.otg.contract import OtgInput
 from twin.scenario import Scenario
 
 FINISHED = int(ruckig.Result.Finished)
@@ -25,7 +26,7 @@ STILL = 1e-9  # [m/s, m/s²] below which an axis' OTG state stands still
 
 
 class Sequencer:
-    def __init__(self, scenario: Scenario, inp: ruckig.InputParameter, log: Callable[[float, str, str], None],
+    def __init__(self, scenario: Scenario, inp: OtgInput, log: Callable[[float, str, str], None],
                  payload: Callable[[str, float], None] | None = None):
         self.payload = payload  # (axis, mass [kg]): a payload step's effect on the plant
         self.axes = list(scenario.axes)

@@ -24,7 +24,7 @@ from ..checker import CallTarget, CheckedProgram, Scope, Var
 from ..errors import SclSemanticError
 from ..system_blocks import SYSTEM_FCS
 from ..walk import end_line, walk_expr
-from .runtime_c import INCLUDES, PRELUDE
+from .runtime_c import HOST_HELPERS, HOST_HELPERS_CDEF, INCLUDES, PRELUDE
 
 # error codes recorded in g->err_code (twin.transpiler.cbackend.cprogram turns them into messages)
 ERR_INDEX, ERR_INDEX_ABOVE, ERR_STEP, ERR_RECURSION, ERR_ZERO_DIVISION = 1, 2, 3, 4, 5
@@ -352,10 +352,10 @@ class CGen:
         inits = [f"void scl_init_{st.pyclass}({st.pyclass} *o);" for st in self.struct_order]
         entries, entry_decls = self.entries()
         cdef = "\n".join(typedefs + self.struct_defs + [partial_g] + inits + ["void scl_init_globals(scl_G *g);"]
-                         + entry_decls) + "\n"
+                         + entry_decls + [HOST_HELPERS_CDEF]) + "\n"
         if self.errors:
             return None
-        head = (INCLUDES + "\n".join(typedefs + self.struct_defs + [full_g]) + "\n" + PRELUDE + "\n"
+        head = (INCLUDES + "\n".join(typedefs + self.struct_defs + [full_g]) + "\n" + PRELUDE + HOST_HELPERS + "\n"
                 + "\n".join(protos + self.constants) + "\n")
         init_code = []
         for st in self.struct_order:

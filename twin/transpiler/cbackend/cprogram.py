@@ -177,6 +177,27 @@ class CProgram(ProgramLookups):
         """The first `n` elements of a raw C array as a Python list (a copy)."""
         return self._ffi.unpack(array, n)
 
+    def copier(self, targets: list, sources: list, n: int):
+        """A callable without arguments copying the first `n` elements of each raw C array of `sources` into
+        the one of `targets` (arrays of one element type): one C call when both lists are equally spaced in
+        memory (adjacent members of a struct), else one memmove per array."""
+        ffi = self._ffi
+        size = n * ffi.sizeof(ffi.typeof(sources[0]).item)
+        address = [int(ffi.cast("uintptr_t", a)) for a in (*targets, *sources)]
+        k = len(targets)
+        strides = {b - a for a, b in zip(address[:k - 1], address[1:k])} | \
+            {b - a for a, b in zip(address[k:-1], address[k + 1:])}
+        if len(strides) <= 1 and len(sources) == k:
+            stride = strides.pop() if strides else 0
+            blocks = ffi.new("scl_copy *", [ffi.cast("char *", targets[0]), ffi.cast("char *", sources[0]), size, k, stride])
+            return functools.partial(self._lib.scl_copy_strided, blocks)
+        pairs = list(zip(targets, sources))
+
+        def copy() -> None:
+            for target, source in pairs:
+                ffi.memmove(target, source, size)
+        return copy
+
     def runtime_error(self, code: int) -> SclRuntimeError:
         g = self._g
         message = _MESSAGES.get(code) or f"array index {g.err_index} out of bounds [{g.err_lo}..{g.err_hi}]"
@@ -314,11 +335,10 @@ class CInstance(CStructView):
     def runner(self):
         """A callable without arguments making one call with the inputs as they are (raises located errors)."""
         program = object.__getattribute__(self, "_program")
-        return functools.partial(_run, object.__getattribute__(self, "_entry"), program._g,
-                                 object.__getattribute__(self, "_obj"), program)
+        entry, g, obj = object.__getattribute__(self, "_entry"), program._g, object.__getattribute__(self, "_obj")
 
-
-def _run(entry, g, obj, program):
-    code = entry(g, obj)
-    if code:
-        raise program.runtime_error(code)
+        def run() -> None:
+            code = entry(g, obj)
+            if code:
+                raise program.runtime_error(code)
+        return run

@@ -129,3 +129,13 @@ static inline uint64_t scl_setbits(uint64_t value, int shift, int width, uint64_
     return (value & ~mask) | ((part << shift) & mask);
 }
 '''
+# Called from Python (declared in the cdef): what a host-side copy between C structs needs in one call.
+_COPY_STRUCT = "typedef struct scl_copy { char *dst; const char *src; size_t size; int count; ptrdiff_t stride; } scl_copy;"
+HOST_HELPERS = _COPY_STRUCT + r'''
+/* `count` blocks of `size` bytes, the k-th at dst + k * stride from src + k * stride (e.g. the first DoFs of
+   equally spaced arrays); one argument, the cheapest call from Python */
+void scl_copy_strided(const scl_copy *c) {
+    for (int k = 0; k < c->count; k++) memmove(c->dst + k * c->stride, c->src + k * c->stride, c->size);
+}
+'''
+HOST_HELPERS_CDEF = _COPY_STRUCT + "\nvoid scl_copy_strided(const scl_copy *c);"
