@@ -3,15 +3,17 @@ backends) against ruckig, 1-4 DoFs and every synchronization mode.
 
     .venv/bin/python benchmark/otg_speed.py [--calls 1000] [--dofs 1 2 3 4] [--sync Time Phase ...]
 
-Two cycles, each timed for both in the same run, the two taking turns every 50 calls (each runs warm, and
-a change of the machine's load hits both alike): "recalculating" (a new target every call) and "steady" (pass_to_input feedback, no
-recalculation). Moves start at rest; for Phase the targets lie on one line through the start, so phase
-synchronization really happens. Prints median times per call, the ratios C backend / ruckig and Python
-backend / C backend, and the paired ratio C / ruckig: the median (and quartiles) over the turns of the C
-turn's median divided by the ruckig turn's median right before it (same targets), which a change of the
-host's speed between turns does not bias. --no-python leaves the Python backend out (faster). The last
-column is the C backend's FB call alone (`SclRuckig`'s runner, inputs written into the instance untimed):
-the rest of the C column is the Python side of `update` (reading ruckig.InputParameter, copying in and out).
+Two cycles, each timed for all in the same run, taking turns every 50 calls (each runs warm, and a change of
+the machine's load hits all alike), in the same loop shape: "recalculating" (set a new target, update,
+pass_to_input) and "steady" (update, pass_to_input; no recalculation). ruckig works on a
+ruckig.InputParameter / OutputParameter, the SCL FB on its own input and output (`SclRuckig.input` /
+`output`, as the twin does). Moves start at rest; for Phase the targets lie on one line through the start,
+so phase synchronization really happens. Prints median times per call, the ratios C backend / ruckig and
+Python backend / C backend, and the paired ratio C / ruckig: the median (and quartiles) over the turns of
+the C turn's median divided by the ruckig turn's median right before it (same targets), which a change of
+the host's speed between turns does not bias. --no-python leaves the Python backend out (faster). The last
+columns are the C backend's FB call alone (`SclRuckig`'s runner; the target and pass_to_input untimed) and
+its ratio to ruckig: the rest of the C column is the Python side of `update` and `pass_to_input`.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ import time
 # benchmark/ holds a script named twin.py: keep it from shadowing the twin package.
 import ruckig  # noqa: E402
 
-from twin.otg import OutputParameter, SclRuckig  # noqa: E402
+from twin.otg import SclRuckig  # noqa: E402
 
 DT = 0.001
 BATCH = 50  # calls per turn: each backend runs warm, and load changes hit both alike
@@ -55,85 +57,91 @@ def _targets(rng: random.Random, inp: ruckig.InputParameter, sync: str, calls: i
 BACKENDS = ["ruckig", "scl-c", "scl"]
 
 
-def _backends(dofs: int):
-    """(name, otg, output) of ruckig and the SCL FB on each transpiler backend."""
-    out = [("ruckig", ruckig.Ruckig(dofs, DT), ruckig.OutputParameter(dofs))]
+def _backends(dofs: int, inp: ruckig.InputParameter):
+    """(name, otg, input, output) of ruckig and the SCL FB on each transpiler backend, all with `inp`'s fields;
+    the SCL FBs work on their own input and output (SclRuckig.input / output, the twin's way)."""
+    out = [("ruckig", ruckig.Ruckig(dofs, DT), inp, ruckig.OutputParameter(dofs))]
     for name in BACKENDS[1:]:
         otg = SclRuckig(dofs, DT, backend="c" if name == "scl-c" else "python")
         if name == "scl-c" and otg.backend != "c":
             raise SystemExit("the C backend is not available (no C compiler)")
-        out.append((name, otg, OutputParameter(dofs)))
+        otg.input.copy_from(inp)
+        out.append((name, otg, otg.input, otg.output))
     return out
 
 
+def _turns(backends, calls: int, cycle) -> dict[str, list[float]]:
+    """Per backend, the time of each `cycle(otg, input, output, k)` (k: the call's index), BATCH calls per turn."""
+    samples: dict[str, list[float]] = {name: [] for name, _, _, _ in backends}
+    perf = time.perf_counter
+    for first in range(0, calls, BATCH):
+        for name, otg, inp, out in backends:
+            times = samples[name]
+            for k in range(first, min(first + BATCH, calls)):
+                start = perf()
+                cycle(otg, inp, out, k)
+                times.append(perf() - start)
+    return samples
+
+
 def _time_recalculating(dofs: int, sync: str, calls: int, seed: int) -> dict[str, list[float]]:
-    """Per backend, the time of each call with a new target (the same targets for both)."""
+    """Per backend, the time of each cycle with a new target (the same targets for all): set the target,
+    update, pass_to_input."""
     rng = random.Random(seed)
     targets = _targets(rng, _input(rng, dofs, sync), sync, calls)
-    backends = _backends(dofs)
-    inputs = {name: _input(random.Random(seed), dofs, sync) for name, _, _ in backends}
-    samples: dict[str, list[float]] = {name: [] for name, _, _ in backends}
-    for first in range(0, calls, BATCH):
-        for name, otg, out in backends:
-            inp, times = inputs[name], samples[name]
-            for target in targets[first:first + BATCH]:
-                inp.target_position = target
-                start = time.perf_counter()
-                otg.update(inp, out)
-                times.append(time.perf_counter() - start)
-                assert out.new_calculation
+    backends = _backends(dofs, _input(random.Random(seed), dofs, sync))
+
+    def cycle(otg, inp, out, k):
+        inp.target_position = targets[k]
+        otg.update(inp, out)
+        out.pass_to_input(inp)
+    samples = _turns(backends, calls, cycle)
+    assert all(out.new_calculation for _, _, _, out in backends)
     return samples
 
 
 def _time_steady(dofs: int, sync: str, calls: int, seed: int) -> dict[str, list[float]]:
-    """Per backend, the time of each call continuing the trajectory (pass_to_input)."""
-    backends = _backends(dofs)
-    inputs = {}
-    for name, otg, out in backends:
-        inp = _input(random.Random(seed), dofs, sync)
-        inp.target_position = [p + 1e3 * (k + 1) for k, p in enumerate(inp.current_position)]  # long: no Finished
-        inp.max_velocity = [1.0] * dofs
+    """Per backend, the time of each cycle continuing the trajectory: update, pass_to_input."""
+    inp = _input(random.Random(seed), dofs, sync)
+    inp.target_position = [p + 1e3 * (k + 1) for k, p in enumerate(inp.current_position)]  # long: no Finished
+    inp.max_velocity = [1.0] * dofs
+    backends = _backends(dofs, inp)
+    for _, otg, inp, out in backends:
         otg.update(inp, out)
         out.pass_to_input(inp)
-        inputs[name] = inp
-    samples: dict[str, list[float]] = {name: [] for name, _, _ in backends}
-    for first in range(0, calls, BATCH):
-        for name, otg, out in backends:
-            inp, times = inputs[name], samples[name]
-            for _ in range(min(BATCH, calls - first)):
-                start = time.perf_counter()
-                otg.update(inp, out)
-                out.pass_to_input(inp)
-                times.append(time.perf_counter() - start)
-                assert not out.new_calculation
+
+    def cycle(otg, inp, out, k):
+        otg.update(inp, out)
+        out.pass_to_input(inp)
+    samples = _turns(backends, calls, cycle)
+    assert not any(out.new_calculation for _, _, _, out in backends)
     return samples
 
 
 def _time_fb_alone(dofs: int, sync: str, calls: int, seed: int, recalculating: bool) -> float:
-    """Median time of the C backend's FB call alone: a new target each call, or the steady cycle with the
-    setpoint fed back as the current state (copied inside the instance, untimed)."""
-    otg, out = SclRuckig(dofs, DT, backend="c"), OutputParameter(dofs)
+    """Median time of the C backend's FB call alone (`SclRuckig`'s runner): a new target each call, or the
+    steady cycle; the target and pass_to_input (C to C) untimed."""
+    otg = SclRuckig(dofs, DT, backend="c")
     rng = random.Random(seed)
-    inp = _input(rng, dofs, sync)
-    targets = _targets(rng, inp, sync, calls)
+    start = _input(rng, dofs, sync)
+    targets = _targets(rng, start, sync, calls)
     if not recalculating:
-        inp.target_position = [p + 1e3 * (k + 1) for k, p in enumerate(inp.current_position)]
-        inp.max_velocity = [1.0] * dofs
+        start.target_position = [p + 1e3 * (k + 1) for k, p in enumerate(start.current_position)]
+        start.max_velocity = [1.0] * dofs
+    inp, out, run = otg.input, otg.output, otg._run
+    inp.copy_from(start)
     otg.update(inp, out)
-    raw, run, ffi = otg._raw, otg._run, otg.program._ffi
-    size = ffi.sizeof("double") * dofs
+    out.pass_to_input(inp)
     times = []
+    perf = time.perf_counter
     for target in targets:
         if recalculating:
-            raw.input.targetPosition[0:dofs] = target
-        else:
-            for state, setpoint in (("currentPosition", "newPosition"), ("currentVelocity", "newVelocity"),
-                                    ("currentAcceleration", "newAcceleration")):
-                ffi.memmove(getattr(raw.input, state), getattr(raw.output, setpoint), size)
-        start = time.perf_counter()
+            inp.target_position = target
+        begin = perf()
         run()
-        times.append(time.perf_counter() - start)
-        assert raw.output.newCalculation == recalculating
+        times.append(perf() - begin)
+        out.pass_to_input(inp)
+        assert out.new_calculation == recalculating
     return statistics.median(times)
 
 
@@ -157,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
 
     print(f"{args.calls} calls per measurement, median per call; paired: median [quartiles] over turns of {BATCH}")
     print(f"{'DoFs':>4} {'sync':<16} {'cycle':<14} {'ruckig [us]':>12} {'SCL C [us]':>12} {'SCL Py [us]':>12}"
-          f" {'C/ruckig':>9} {'Py/C':>7}  {'paired C/ruckig':<22} {'C FB alone [us]':>15}")
+          f" {'C/ruckig':>9} {'Py/C':>7}  {'paired C/ruckig':<22} {'C FB alone [us]':>15} {'FB/ruckig':>9}")
     for dofs in args.dofs:
         for sync in args.sync:
             for name, timer in (("recalculating", _time_recalculating), ("steady", _time_steady)):
@@ -171,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
                 py_time, py_ratio = (f"{py * 1e6:12.2f}", f"{py / c:6.1f}x") if py == py else (f"{'-':>12}", f"{'-':>7}")
                 print(f"{dofs:>4} {sync:<16} {name:<14} {r * 1e6:12.2f} {c * 1e6:12.2f} {py_time}"
                       f" {c / r:8.2f}x {py_ratio}  {q2:6.2f}x [{q1:.2f}-{q3:.2f}]"
-                      f"{'':>6}{alone * 1e6:9.2f}", flush=True)
+                      f"{'':>6}{alone * 1e6:9.2f} {alone / r:9.2f}x", flush=True)
     return 0
 
 

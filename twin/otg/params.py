@@ -50,18 +50,22 @@ class LengthError(ValueError):
 class ListMemory:
     """Arrays of the Python backend (flat lists): the first `n` entries are the DoFs."""
 
+    direct = False  # whether a list of n numbers may be written as it is (no conversion to float)
+
     def __init__(self, n: int):
         self.n = n
 
-    def get(self, array) -> list:
-        return array[:self.n]
+    @staticmethod
+    def unpack(array, n: int) -> list:
+        """The first n entries as a new list."""
+        return array[:n]
 
     def put(self, array, values, name: str) -> None:
         """Write floats, checked."""
         try:
             values = [float(x) for x in values]
         except (TypeError, ValueError):
-            raise LengthError(f"{name}: {self.n} numbers expected, got {values!r}") from None
+            raise LengthError(f"{name}: {self.n} numbers expected (one per DoF), got {values!r}") from None
         self.write(array, values, name)
 
     def write(self, array, values: list, name: str) -> None:
@@ -84,12 +88,11 @@ class CMemory(ListMemory):
     """Arrays of the C backend (cdata): cffi converts and checks the values on writing (a list of the wrong
     length writes nothing; an entry that is no number raises after the entries before it were written)."""
 
+    direct = True
+
     def __init__(self, n: int, program):
         super().__init__(n)
-        self.program, self._unpack = program, program.unpack
-
-    def get(self, array) -> list:
-        return self._unpack(array, self.n)
+        self.program, self.unpack = program, program.unpack
 
     def put(self, array, values, name: str) -> None:
         try:
@@ -108,10 +111,17 @@ def _vector(name: str) -> property:
     m = member(name)
 
     def fget(self):
-        return self._memory.get(self._arrays[m])
+        return self._unpack(self._arrays[m], self.degrees_of_freedom)
 
     def fset(self, values):
-        self._memory.put(self._arrays[m], values, name)
+        if self._direct:   # the hot path (C memory, n numbers): one write, cffi converts
+            try:
+                if len(values) == self.degrees_of_freedom:
+                    self._arrays[m][0:self.degrees_of_freedom] = values
+                    return
+            except TypeError:
+                pass
+        self._memory.put(self._arrays[m], values, name)   # converted and checked (or the error named)
     return property(fget, fset, doc=f"{name} (typeRuckigInput.{m})")
 
 
@@ -152,7 +162,7 @@ def _optional_vector(name: str) -> property:
     m, flag = member(name), _flag(name)
 
     def fget(self):
-        return self._memory.get(self._arrays[m]) if getattr(self._raw, flag) else None
+        return self._unpack(self._arrays[m], self.degrees_of_freedom) if getattr(self._raw, flag) else None
 
     def fset(self, values):
         if values is not None:
@@ -182,7 +192,7 @@ def _enum_vector(name: str) -> property:
     def fget(self):
         if not getattr(self._raw, flag):
             return None
-        return [members[x] for x in self._memory.get(self._arrays[m])]
+        return [members[x] for x in self._unpack(self._arrays[m], self.degrees_of_freedom)]
 
     def fset(self, values):
         if values is not None:
@@ -215,7 +225,7 @@ class SclInput:
     def __init__(self, raw, memory: ListMemory):
         self._owner = raw  # keeps the instance alive while its arrays are used
         self._raw = raw.input
-        self._memory = memory
+        self._memory, self._unpack, self._direct = memory, memory.unpack, memory.direct
         self.degrees_of_freedom = memory.n
         arrays = [member(n) for n in INPUT_VECTORS + INPUT_OPTIONAL_VECTORS + tuple(INPUT_OPTIONAL_ENUM_VECTORS)]
         self._arrays = {m: getattr(self._raw, m) for m in arrays + ["disabled"]}
@@ -236,7 +246,7 @@ class SclInput:
 
     @property
     def enabled(self) -> list[bool]:
-        return [not d for d in self._memory.get(self._arrays["disabled"])]
+        return [not d for d in self._unpack(self._arrays["disabled"], self.degrees_of_freedom)]
 
     @enabled.setter
     def enabled(self, values) -> None:
@@ -284,7 +294,7 @@ class SclTrajectory:
     """`ruckig.Trajectory`'s part the FB reports: duration, independent_min_durations, position extrema."""
 
     def __init__(self, raw_output, memory: ListMemory):
-        self._o, self._memory = raw_output, memory
+        self._o, self._unpack, self._n = raw_output, memory.unpack, memory.n
 
     @property
     def duration(self) -> float:
@@ -292,22 +302,22 @@ class SclTrajectory:
 
     @property
     def independent_min_durations(self) -> list[float]:
-        return self._memory.get(self._o.independentMinDurations)
+        return self._unpack(self._o.independentMinDurations, self._n)
 
     @property
     def position_min(self) -> list[float]:
-        return self._memory.get(self._o.positionMin)
+        return self._unpack(self._o.positionMin, self._n)
 
     @property
     def position_max(self) -> list[float]:
-        return self._memory.get(self._o.positionMax)
+        return self._unpack(self._o.positionMax, self._n)
 
 
 class SclOutput:
     """`ruckig.OutputParameter`'s fields over the `output` of one RuckigOtg instance (see the module)."""
 
     def __init__(self, raw, memory: ListMemory, inp: SclInput):
-        self._owner, self._o, self._memory, self._input = raw, raw.output, memory, inp
+        self._owner, self._o, self._unpack, self._input = raw, raw.output, memory.unpack, inp
         self.degrees_of_freedom = memory.n
         self.trajectory = SclTrajectory(raw.output, memory)
         o, state = raw.output, [member(n) for n in ("current_position", "current_velocity", "current_acceleration")]
@@ -316,19 +326,19 @@ class SclOutput:
 
     @property
     def new_position(self) -> list[float]:
-        return self._memory.get(self._vectors[0])
+        return self._unpack(self._vectors[0], self.degrees_of_freedom)
 
     @property
     def new_velocity(self) -> list[float]:
-        return self._memory.get(self._vectors[1])
+        return self._unpack(self._vectors[1], self.degrees_of_freedom)
 
     @property
     def new_acceleration(self) -> list[float]:
-        return self._memory.get(self._vectors[2])
+        return self._unpack(self._vectors[2], self.degrees_of_freedom)
 
     @property
     def new_jerk(self) -> list[float]:
-        return self._memory.get(self._vectors[3])
+        return self._unpack(self._vectors[3], self.degrees_of_freedom)
 
     @property
     def time(self) -> float:

@@ -172,10 +172,7 @@ class CProgram(ProgramLookups):
         self._g = ffi.new("scl_G *")
         lib.scl_init_globals(self._g)
         self._values = CValues(ffi, lib)
-
-    def unpack(self, array, n: int) -> list:
-        """The first `n` elements of a raw C array as a Python list (a copy)."""
-        return self._ffi.unpack(array, n)
+        self.unpack = ffi.unpack   # unpack(array, n): the first n elements of a raw C array as a list (a copy)
 
     def copier(self, targets: list, sources: list, n: int):
         """A callable without arguments copying the first `n` elements of each raw C array of `sources` into
