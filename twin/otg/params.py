@@ -12,6 +12,7 @@ The field list is twin.otg.contract's.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from twin.otg.contract import (
@@ -52,13 +53,10 @@ class ListMemory:
 
     direct = False  # whether a list of n numbers may be written as it is (no conversion to float)
 
-    def __init__(self, n: int):
+    def __init__(self, n: int, unpack: Callable[[Any, int], list] = lambda array, n: array[:n]):
         self.n = n
+        self.unpack = unpack  # unpack(array, n): the first n entries as a new list
 
-    @staticmethod
-    def unpack(array, n: int) -> list:
-        """The first n entries as a new list."""
-        return array[:n]
 
     def put(self, array, values, name: str) -> None:
         """Write floats, checked."""
@@ -91,8 +89,8 @@ class CMemory(ListMemory):
     direct = True
 
     def __init__(self, n: int, program):
-        super().__init__(n)
-        self.program, self.unpack = program, program.unpack
+        super().__init__(n, program.unpack)
+        self.program = program
 
     def put(self, array, values, name: str) -> None:
         try:
