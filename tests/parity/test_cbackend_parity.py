@@ -112,3 +112,78 @@ def test_the_twin_on_scl_c_gives_the_golden_records_of_scl():
     assert len(runs) >= 15
     different = [name for name, (path, overrides) in sorted(runs.items()) if digest(path, "scl-c", overrides) != golden[name]]
     assert different == []
+
+
+TIMED = """FUNCTION_BLOCK "Timed"
+{ S7_Optimized_Access := 'TRUE' }
+   VAR_OUTPUT
+      first : LReal;
+      second : LReal;
+   END_VAR
+   VAR
+      mem : LReal;
+   END_VAR
+BEGIN
+\t#first := RUNTIME(MEM := #mem);
+\t#second := RUNTIME(MEM := #mem);
+END_FUNCTION_BLOCK
+"""
+
+
+@pytest.fixture
+def timed(tmp_path):
+    """The FB on both backends, each a program of its own (its own clock)."""
+    path = tmp_path / "Timed.scl"
+    path.write_text(TIMED)
+    return [load_program(str(path), backend=b) for b in ("python", "c")]
+
+
+def test_runtime_reads_the_clock_a_program_sets_on_both_backends(timed):
+    for program in timed:
+        program.set_runtime_clock(iter([10.0, 10.25, 11.0, 13.5]).__next__)
+        fb = program.instance("Timed")
+        fb.run()
+        assert (fb.first, fb.second, fb.mem) == (10.0, 0.25, 10.25)   # MEM starts at 0
+        fb.run()
+        assert (fb.first, fb.second, fb.mem) == (0.75, 2.5, 13.5)
+
+
+def test_runtime_reads_the_host_monotonic_clock_by_default(timed):
+    import time
+
+    for program in timed:
+        fb = program.instance("Timed")
+        before = time.perf_counter()
+        fb.run()
+        after = time.perf_counter()
+        assert before <= fb.mem <= after and fb.second >= 0.0   # the clock of time.perf_counter
+
+
+def test_a_failing_clock_is_the_same_located_error_on_both_backends(timed):
+    from twin.transpiler.errors import SclRuntimeError
+
+    errors = []
+    for program in timed:
+        program.set_runtime_clock(iter([1.0]).__next__)
+        with pytest.raises(SclRuntimeError) as info:
+            program.instance("Timed").run()
+        errors.append((info.value.location(), info.value.message))
+    assert errors[0] == errors[1]
+    assert errors[1][0].endswith("Timed.scl:12") and "StopIteration" in errors[1][1]
+
+
+def test_the_bench_block_runs_bit_identical_on_both_backends():
+    """scl/bench/RuckigBench (RUNTIME around RuckigOtg) on both backends with one deterministic clock (a
+    microsecond per reading): the same results data block (reals by repr, i.e. bit for bit)."""
+    programs = [load_program(str(REPO / "scl"), temps="kept", backend=b) for b in ("python", "c")]
+    results = []
+    for program in programs:
+        ticks = iter(range(10**9)).__next__
+        program.set_runtime_clock(lambda ticks=ticks: ticks() * 1e-6)
+        bench = program.db("RuckigBenchInstance")
+        bench(clear=True, run=False)
+        for _ in range(400):
+            bench(clear=False, run=True)
+        results.append((bench.caseIndex, bench.rounds, repr(program.db("RuckigBenchResults").to_dict())))
+    assert results[0] == results[1]
+    assert results[0][0] > 3   # several cases ran

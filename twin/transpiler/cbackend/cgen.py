@@ -24,10 +24,16 @@ from ..checker import CallTarget, CheckedProgram, Scope, Var
 from ..errors import SclSemanticError
 from ..system_blocks import SYSTEM_FCS
 from ..walk import end_line, walk_expr
-from .runtime_c import HOST_HELPERS, HOST_HELPERS_CDEF, INCLUDES, PRELUDE
+from .runtime_c import (
+    ERR_RECURSION,
+    ERR_STEP,
+    ERR_ZERO_DIVISION,
+    HOST_HELPERS,
+    HOST_HELPERS_CDEF,
+    INCLUDES,
+    PRELUDE,
+)
 
-# error codes recorded in g->err_code (twin.transpiler.cbackend.cprogram turns them into messages)
-ERR_INDEX, ERR_INDEX_ABOVE, ERR_STEP, ERR_RECURSION, ERR_ZERO_DIVISION = 1, 2, 3, 4, 5
 RECURSION_LIMIT = 1000
 
 _CTYPE = {"Bool": "_Bool", "SInt": "int8_t", "Int": "int16_t", "DInt": "int32_t", "LInt": "int64_t",
@@ -43,7 +49,7 @@ _Thread_local asm typeof bool true false NULL EOF errno stdin stdout stderr NAN 
 HUGE_VALL FP_NAN FP_INFINITE FP_ZERO FP_SUBNORMAL FP_NORMAL M_E M_LOG2E M_LOG10E M_LN2 M_LN10 M_PI M_PI_2 M_PI_4
 M_1_PI M_2_PI M_2_SQRTPI M_SQRT2 M_SQRT1_2 CHAR_BIT SIZE_MAX offsetof assert complex imaginary""".split())
 
-SYSTEM_PYNAMES = {info.pyname for info in SYSTEM_FCS.values()}  # RUNTIME: reads the host clock
+SYSTEM_PYNAMES = {info.pyname for info in SYSTEM_FCS.values()}  # RUNTIME: in runtime_c.PRELUDE
 
 
 class CBackendError(SclSemanticError):
@@ -311,7 +317,8 @@ class CGen:
 
     def globals_struct(self) -> tuple[str, str]:
         members = ["int32_t err_code;", "int32_t err_file;", "int32_t err_line;", "int64_t err_index;",
-                   "int64_t err_lo;", "int64_t err_hi;", "int32_t depth;"]
+                   "int64_t err_lo;", "int64_t err_hi;", "int32_t depth;", "double (*clock)(void);",
+                   "int32_t clock_failed;"]
         for db in self.p.dbs.values():
             members.append(f"{db.type.pyclass} {db.pyname};")
         for name, t in self.holders:
@@ -322,7 +329,7 @@ class CGen:
         return full, partial
 
     def init_globals(self) -> list[str]:
-        out = ["void scl_init_globals(scl_G *g) {"]
+        out = ["void scl_init_globals(scl_G *g) {", "    g->clock = scl_monotonic;"]
         ty: Any  # the struct or array type along a start value's path
         for key, db in self.p.dbs.items():
             out.append(f"    scl_init_{db.type.pyclass}(&g->{db.pyname});")
@@ -772,9 +779,6 @@ class CGen:
         statements before the expression (as there), the outputs assigned after it."""
         target: CallTarget = c.target
         info: T.BlockInfo = target.info
-        if info.pyname in SYSTEM_PYNAMES:
-            self.error(c.loc, f"{info.name} (a system instruction) is not supported by the C backend")
-            return "0"
         params = info.params
         ordered = [p for p in params if p.section == "VAR_INPUT" or not T.is_elementary(p.type)] + \
                   [p for p in params if p.section == "VAR_IN_OUT" and T.is_elementary(p.type)]
@@ -793,6 +797,8 @@ class CGen:
                 v = names[prm.name.lower()] = self.new_tmp("o")
                 binds.append(f"{ctype(prm.type)} {v} = 0;")
         call_args = ["g"] + [f"&{names[p.name.lower()]}" if p in outs else names[p.name.lower()] for p in params]
+        if info.pyname in SYSTEM_PYNAMES:   # a system instruction (runtime_c.PRELUDE) names the call's location
+            call_args += [str(self.file), str(self.line)]
         call = f"{info.pyname}({', '.join(call_args)})"
         if not outs:
             return "({ " + " ".join(binds) + f" {call}; }})" if binds else call

@@ -16,7 +16,8 @@ from ..errors import SclError, SclRuntimeError, combine
 from ..program import _TRANSPILER, ProgramLookups, analyse, cache_dir, collect_files
 from ..values import ArrayView, StructView, ValueError_, Values
 from . import build
-from .cgen import ERR_INDEX_ABOVE, ERR_RECURSION, ERR_STEP, ERR_ZERO_DIVISION, ctype, generate_c
+from .cgen import ctype, generate_c
+from .runtime_c import ERR_CLOCK, ERR_INDEX_ABOVE, ERR_RECURSION, ERR_STEP, ERR_ZERO_DIVISION
 
 _PACKAGE_DIR = Path(__file__).parent
 _SOURCES = hashlib.sha256(b"".join(p.read_bytes() for p in sorted(_PACKAGE_DIR.glob("*.py")))).hexdigest()
@@ -172,6 +173,7 @@ class CProgram(ProgramLookups):
         self._g = ffi.new("scl_G *")
         lib.scl_init_globals(self._g)
         self._values = CValues(ffi, lib)
+        self._clock, self._clock_error = None, ""
         self.unpack = ffi.unpack   # unpack(array, n): the first n elements of a raw C array as a list (a copy)
 
     def copier(self, targets: list, sources: list, n: int):
@@ -195,9 +197,24 @@ class CProgram(ProgramLookups):
                 ffi.memmove(target, source, size)
         return copy
 
+    def set_runtime_clock(self, clock) -> None:
+        """The counter [s] the RUNTIME instruction reads: a callable without arguments (default the host's
+        monotonic clock, as time.perf_counter). An exception in it is the located run-time error of the RUNTIME call
+        that the Python backend raises."""
+        def failed(exc_type, exc, tb) -> float:
+            self._clock_error = f"{exc_type.__name__}: {exc}"
+            self._g.clock_failed = 1
+            return 0.0
+
+        self._clock = self._ffi.callback("double(void)", clock, onerror=failed)  # alive as long as the program
+        self._g.clock = self._clock
+
     def runtime_error(self, code: int) -> SclRuntimeError:
         g = self._g
-        message = _MESSAGES.get(code) or f"array index {g.err_index} out of bounds [{g.err_lo}..{g.err_hi}]"
+        if code == ERR_CLOCK:
+            message = f"internal error in generated code: {self._clock_error}"   # as the Python backend says
+        else:
+            message = _MESSAGES.get(code) or f"array index {g.err_index} out of bounds [{g.err_lo}..{g.err_hi}]"
         err = SclRuntimeError(message, self._c.files[g.err_file], g.err_line, 0)
         err.source_line = None
         return err

@@ -2,8 +2,10 @@
 twin/transpiler/runtime.py's S7 helpers (division, pow over CPython's math.pow, rounding, shifts), so that
 the C backend computes what the Python backend computes."""
 
-INCLUDES = "#include <math.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <string.h>\n"
-PRELUDE = r'''
+INCLUDES = "#include <math.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <string.h>\n#include <time.h>\n"
+# error codes recorded in g->err_code (twin.transpiler.cbackend.cprogram turns them into messages)
+ERR_INDEX, ERR_INDEX_ABOVE, ERR_STEP, ERR_RECURSION, ERR_ZERO_DIVISION, ERR_CLOCK = 1, 2, 3, 4, 5, 6
+PRELUDE = f"#define SCL_ERR_CLOCK {ERR_CLOCK}\n" + r'''
 static const double scl_nan = NAN;
 static const double scl_inf = INFINITY;
 
@@ -30,6 +32,21 @@ static inline int64_t scl_ixn(scl_G *g, int64_t i, int64_t lo, int64_t hi, int f
 static inline int64_t scl_ixnu(scl_G *g, uint64_t i, int64_t lo, int64_t hi, int file, int line) {
     if (i > (uint64_t)hi) scl_fail(g, 1, file, line, (int64_t)i, lo, hi);
     return scl_ixn(g, (int64_t)i, lo, hi, file, line);
+}
+/* the host's monotonic counter [s], as time.perf_counter: the default clock of RUNTIME */
+static double scl_monotonic(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
+}
+/* RUNTIME(MEM := mem): the seconds since the counter value in mem, which becomes the counter; the clock is
+   g->clock (CProgram.set_runtime_clock); a failing Python clock sets g->clock_failed */
+static double _sys_runtime(scl_G *g, double *mem, int file, int line) {
+    double now = g->clock();
+    if (g->clock_failed) { g->clock_failed = 0; scl_fail(g, SCL_ERR_CLOCK, file, line, 0, 0, 0); }
+    double r = now - *mem;
+    *mem = now;
+    return r;
 }
 static inline double scl_fdiv0(double a, double b) {   /* runtime.fdiv0: a / +-0 */
     if (a != a || a == 0.0) return scl_nan;
