@@ -59,6 +59,7 @@ def test_every_field_reads_back_what_ruckig_reads_back(backend):
     rng = random.Random(17)
     for n in (1, 3, 4):
         otg = SclRuckig(n, DT, backend=backend)
+        assert input_to_dict(otg.input) == input_to_dict(ruckig.InputParameter(n))   # the same defaults
         for _ in range(40):
             reference = ruckig.InputParameter(n)
             for name, value in random_fields(rng, n).items():
