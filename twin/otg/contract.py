@@ -196,6 +196,13 @@ def copy_input(source: OtgInput, target: OtgInput) -> None:
         setattr(target, name, getattr(source, name))
 
 
+def pass_to_input(output: Any, inp: OtgInput) -> None:
+    """ruckig's `pass_to_input` through the attributes: the new state as `inp`'s current state."""
+    inp.current_position = output.new_position
+    inp.current_velocity = output.new_velocity
+    inp.current_acceleration = output.new_acceleration
+
+
 def set_input(inp: OtgInput, record: dict[str, Any]) -> None:
     """Write a logged input (as decoded by `twin.logging.reader`) into an input."""
     for name in INPUT_VECTORS:

@@ -20,6 +20,7 @@ from twin.otg.contract import (
     INPUT_OPTIONAL_VECTORS,
     INPUT_VECTORS,
     OtgBackend,
+    pass_to_input,
 )
 
 WORKING = int(ruckig.Result.Working)
@@ -102,9 +103,7 @@ class GroupedOutput:
             for _, otg in self._groups:
                 otg.output.pass_to_input(otg.input)
             return
-        inp.current_position = self.new_position
-        inp.current_velocity = self.new_velocity
-        inp.current_acceleration = self.new_acceleration
+        pass_to_input(self, inp)
 
 
 class GroupedOtg:

@@ -22,6 +22,7 @@ from twin.otg.contract import (
     INPUT_VECTORS,
     OUTPUT_VECTORS,
     copy_input,
+    pass_to_input,
 )
 
 _INF = float("inf")
@@ -360,6 +361,4 @@ class SclOutput:
         if inp is self._input:
             self._pass()
         else:
-            inp.current_position = self.new_position
-            inp.current_velocity = self.new_velocity
-            inp.current_acceleration = self.new_acceleration
+            pass_to_input(self, inp)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import ruckig
 
+from twin.otg.contract import pass_to_input
 from twin.otg.params import CMemory, ListMemory, SclInput, SclOutput
 from twin.resources import scl_sources
 
@@ -92,9 +93,7 @@ class OutputParameter:
             traj.position_min, traj.position_max = source.position_min, source.position_max
 
     def pass_to_input(self, inp) -> None:
-        inp.current_position = self.new_position
-        inp.current_velocity = self.new_velocity
-        inp.current_acceleration = self.new_acceleration
+        pass_to_input(self, inp)
 
 
 def _program(scl_paths: tuple[str, ...], temps: str, backend: str):
