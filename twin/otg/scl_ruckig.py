@@ -62,8 +62,8 @@ class Trajectory:
 
 
 class OutputParameter:
-    """Mirror of `ruckig.OutputParameter` of its own, filled by `SclRuckig.update` (a copy of `SclRuckig.output`,
-    which needs no copy)."""
+    """A `ruckig.OutputParameter` of plain attributes that `SclRuckig.update` fills: a copy of
+    `SclRuckig.output`, for callers that keep an output of their own."""
 
     def __init__(self, dofs: int):
         self.degrees_of_freedom = dofs
@@ -109,7 +109,9 @@ def _default_scl_paths() -> tuple[str, ...]:
 
 
 class SclRuckig:
-    """One RuckigOtg instance; `update(input, output)` is one PLC cycle.
+    """One RuckigOtg instance; `update(input, output)` is one PLC cycle. `input` and `output`
+    (twin.otg.params) are the FB's own, with the attributes of ruckig's: `update(otg.input, otg.output)`
+    is one FB call; any other input (a `ruckig.InputParameter`) is copied into `input` first.
 
     `current_state_tolerance` (position units, default 0 = Ruckig's exact comparison) is the FB's
     `currentStateTolerance`: a current position within it of the last setpoint (velocity and
