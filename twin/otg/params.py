@@ -15,6 +15,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+import ruckig
+
 from twin.otg.contract import (
     INPUT_ENUMS,
     INPUT_OPTIONAL_ENUM_VECTORS,
@@ -22,6 +24,7 @@ from twin.otg.contract import (
     INPUT_VECTORS,
     OUTPUT_VECTORS,
     copy_input,
+    input_to_dict,
     pass_to_input,
 )
 
@@ -265,17 +268,13 @@ class SclInput:
         """Every field of `inp` (a `ruckig.InputParameter` or another input of the same DoFs)."""
         copy_input(inp, self)
 
-    def to_ruckig(self):
+    def to_ruckig(self) -> ruckig.InputParameter:
         """A `ruckig.InputParameter` with these fields."""
-        import ruckig
-
         inp = ruckig.InputParameter(self.degrees_of_freedom)
         copy_input(self, inp)
         return inp
 
     def __repr__(self) -> str:
-        from twin.otg.contract import input_to_dict
-
         return f"SclInput({input_to_dict(self)})"
 
 
