@@ -187,3 +187,17 @@ def test_the_bench_block_runs_bit_identical_on_both_backends():
         results.append((bench.caseIndex, bench.rounds, repr(program.db("RuckigBenchResults").to_dict())))
     assert results[0] == results[1]
     assert results[0][0] > 3   # several cases ran
+
+
+def test_the_copier_copies_the_first_elements_of_each_array_only(programs):
+    """CProgram.copier: one C call for equally spaced arrays (pass_to_input), one memmove each otherwise."""
+    c = programs[1]
+    raw = c.instance("RuckigOtg").raw
+    inp, out = raw.input, raw.output
+    for k, name in enumerate(("newPosition", "newVelocity", "newAcceleration", "newJerk")):
+        getattr(out, name)[0:5] = [10.0 * k + i for i in range(5)]
+    spaced = [inp.currentPosition, inp.currentVelocity, inp.currentAcceleration]
+    scattered = [inp.targetVelocity, inp.maxJerk, inp.minVelocity]
+    for targets in (spaced, scattered):
+        c.copier(targets, [out.newPosition, out.newVelocity, out.newAcceleration], 3)()
+        assert [list(t[0:5]) for t in targets] == [[10.0 * k + i if i < 3 else 0.0 for i in range(5)] for k in range(3)]
