@@ -3,9 +3,8 @@ and an independent Z) has an OTG FB of its own, planned and synchronized on its 
 
 The PLC program writes the full-width input (all axes), which writes each group's slice into that
 group's OTG input as it is set; each `update` calls the groups' OTGs in order and merges their outputs
-back into full-width lists. The
-merged result is the worst of the groups' (an error if any failed, `Working` while any works,
-`Finished` once all are)."""
+back into full-width lists. The merged result is the worst of the groups' (an error if any failed,
+`Working` while any works, `Finished` once all are)."""
 
 from __future__ import annotations
 
