@@ -96,3 +96,108 @@ def test_make_otg_scl_c_runs_cycles_identical_to_scl():
             out.pass_to_input(otg.input)
     assert results[0] == results[1]
     assert results[1][-1][0] == int(ruckig.Result.Finished)
+
+
+def test_the_twin_on_scl_c_gives_the_golden_records_of_scl():
+    """Every shipped scenario and variant the golden digests pin on "scl" (tests/twin/test_loop_golden.py),
+    run on "scl-c": the same records (the OTG input through the FB's own SclInput included) bit for bit."""
+    sys.path.insert(0, str(REPO / "tests" / "twin"))
+    import json
+
+    from loop_digest import backends_of, cases, digest
+
+    golden = json.loads((REPO / "tests" / "twin" / "golden_loop_digests.json").read_text())
+    runs = {name: (path, overrides) for name, (path, overrides, otg) in cases(REPO / "scenarios").items()
+            if otg == "scl" and "ruckig" in backends_of(path)}   # a scenario's own SCL program runs on "scl" only
+    assert len(runs) >= 15
+    different = [name for name, (path, overrides) in sorted(runs.items()) if digest(path, "scl-c", overrides) != golden[name]]
+    assert different == []
+
+
+TIMED = """FUNCTION_BLOCK "Timed"
+{ S7_Optimized_Access := 'TRUE' }
+   VAR_OUTPUT
+      first : LReal;
+      second : LReal;
+   END_VAR
+   VAR
+      mem : LReal;
+   END_VAR
+BEGIN
+\t#first := RUNTIME(MEM := #mem);
+\t#second := RUNTIME(MEM := #mem);
+END_FUNCTION_BLOCK
+"""
+
+
+@pytest.fixture
+def timed(tmp_path):
+    """The FB on both backends, each a program of its own (its own clock)."""
+    path = tmp_path / "Timed.scl"
+    path.write_text(TIMED)
+    return [load_program(str(path), backend=b) for b in ("python", "c")]
+
+
+def test_runtime_reads_the_clock_a_program_sets_on_both_backends(timed):
+    for program in timed:
+        program.set_runtime_clock(iter([10.0, 10.25, 11.0, 13.5]).__next__)
+        fb = program.instance("Timed")
+        fb.run()
+        assert (fb.first, fb.second, fb.mem) == (10.0, 0.25, 10.25)   # MEM starts at 0
+        fb.run()
+        assert (fb.first, fb.second, fb.mem) == (0.75, 2.5, 13.5)
+
+
+def test_runtime_reads_the_host_monotonic_clock_by_default(timed):
+    import time
+
+    for program in timed:
+        fb = program.instance("Timed")
+        before = time.perf_counter()
+        fb.run()
+        after = time.perf_counter()
+        assert before <= fb.mem <= after and fb.second >= 0.0   # the clock of time.perf_counter
+
+
+def test_a_failing_clock_is_the_same_located_error_on_both_backends(timed):
+    from twin.transpiler.errors import SclRuntimeError
+
+    errors = []
+    for program in timed:
+        program.set_runtime_clock(iter([1.0]).__next__)
+        with pytest.raises(SclRuntimeError) as info:
+            program.instance("Timed").run()
+        errors.append((info.value.location(), info.value.message))
+    assert errors[0] == errors[1]
+    assert errors[1][0].endswith("Timed.scl:12") and "StopIteration" in errors[1][1]
+
+
+def test_the_bench_block_runs_bit_identical_on_both_backends():
+    """scl/bench/RuckigBench (RUNTIME around RuckigOtg) on both backends with one deterministic clock (a
+    microsecond per reading): the same results data block (reals by repr, i.e. bit for bit)."""
+    programs = [load_program(str(REPO / "scl"), temps="kept", backend=b) for b in ("python", "c")]
+    results = []
+    for program in programs:
+        ticks = iter(range(10**9)).__next__
+        program.set_runtime_clock(lambda ticks=ticks: ticks() * 1e-6)
+        bench = program.db("RuckigBenchInstance")
+        bench(clear=True, run=False)
+        for _ in range(400):
+            bench(clear=False, run=True)
+        results.append((bench.caseIndex, bench.rounds, repr(program.db("RuckigBenchResults").to_dict())))
+    assert results[0] == results[1]
+    assert results[0][0] > 3   # several cases ran
+
+
+def test_the_copier_copies_the_first_elements_of_each_array_only(programs):
+    """CProgram.copier: one C call for equally spaced arrays (pass_to_input), one memmove each otherwise."""
+    c = programs[1]
+    raw = c.instance("RuckigOtg").raw
+    inp, out = raw.input, raw.output
+    for k, name in enumerate(("newPosition", "newVelocity", "newAcceleration", "newJerk")):
+        getattr(out, name)[0:5] = [10.0 * k + i for i in range(5)]
+    spaced = [inp.currentPosition, inp.currentVelocity, inp.currentAcceleration]
+    scattered = [inp.targetVelocity, inp.maxJerk, inp.minVelocity]
+    for targets in (spaced, scattered):
+        c.copier(targets, [out.newPosition, out.newVelocity, out.newAcceleration], 3)()
+        assert [list(t[0:5]) for t in targets] == [[10.0 * k + i if i < 3 else 0.0 for i in range(5)] for k in range(3)]

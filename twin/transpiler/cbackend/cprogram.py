@@ -16,7 +16,8 @@ from ..errors import SclError, SclRuntimeError, combine
 from ..program import _TRANSPILER, ProgramLookups, analyse, cache_dir, collect_files
 from ..values import ArrayView, StructView, ValueError_, Values
 from . import build
-from .cgen import ERR_INDEX_ABOVE, ERR_RECURSION, ERR_STEP, ERR_ZERO_DIVISION, ctype, generate_c
+from .cgen import ctype, generate_c
+from .runtime_c import ERR_CLOCK, ERR_INDEX_ABOVE, ERR_RECURSION, ERR_STEP, ERR_ZERO_DIVISION
 
 _PACKAGE_DIR = Path(__file__).parent
 _SOURCES = hashlib.sha256(b"".join(p.read_bytes() for p in sorted(_PACKAGE_DIR.glob("*.py")))).hexdigest()
@@ -172,14 +173,48 @@ class CProgram(ProgramLookups):
         self._g = ffi.new("scl_G *")
         lib.scl_init_globals(self._g)
         self._values = CValues(ffi, lib)
+        self._clock, self._clock_error = None, ""
+        self.unpack = ffi.unpack   # unpack(array, n): the first n elements of a raw C array as a list (a copy)
 
-    def unpack(self, array, n: int) -> list:
-        """The first `n` elements of a raw C array as a Python list (a copy)."""
-        return self._ffi.unpack(array, n)
+    def copier(self, targets: list, sources: list, n: int):
+        """A callable without arguments copying the first `n` elements of each raw C array of `sources` into
+        the one of `targets` (arrays of one element type): one C call when both lists are equally spaced in
+        memory (adjacent members of a struct), else one memmove per array."""
+        ffi = self._ffi
+        size = n * ffi.sizeof(ffi.typeof(sources[0]).item)
+        address = [int(ffi.cast("uintptr_t", a)) for a in (*targets, *sources)]
+        k = len(targets)
+        strides = {b - a for a, b in zip(address[:k - 1], address[1:k])} | \
+            {b - a for a, b in zip(address[k:-1], address[k + 1:])}
+        if len(strides) <= 1 and len(sources) == k:
+            stride = strides.pop() if strides else 0
+            blocks = ffi.new("scl_copy *", [ffi.cast("char *", targets[0]), ffi.cast("char *", sources[0]), size, k, stride])
+            return functools.partial(self._lib.scl_copy_strided, blocks)
+        pairs = list(zip(targets, sources))
+
+        def copy() -> None:
+            for target, source in pairs:
+                ffi.memmove(target, source, size)
+        return copy
+
+    def set_runtime_clock(self, clock) -> None:
+        """The counter [s] the RUNTIME instruction reads: a callable without arguments (default the host's
+        monotonic clock, as time.perf_counter). An exception in it is the located run-time error of the RUNTIME call
+        that the Python backend raises."""
+        def failed(exc_type, exc, tb) -> float:
+            self._clock_error = f"{exc_type.__name__}: {exc}"
+            self._g.clock_failed = 1
+            return 0.0
+
+        self._clock = self._ffi.callback("double(void)", clock, onerror=failed)  # alive as long as the program
+        self._g.clock = self._clock
 
     def runtime_error(self, code: int) -> SclRuntimeError:
         g = self._g
-        message = _MESSAGES.get(code) or f"array index {g.err_index} out of bounds [{g.err_lo}..{g.err_hi}]"
+        if code == ERR_CLOCK:
+            message = f"internal error in generated code: {self._clock_error}"   # as the Python backend says
+        else:
+            message = _MESSAGES.get(code) or f"array index {g.err_index} out of bounds [{g.err_lo}..{g.err_hi}]"
         err = SclRuntimeError(message, self._c.files[g.err_file], g.err_line, 0)
         err.source_line = None
         return err
@@ -314,11 +349,10 @@ class CInstance(CStructView):
     def runner(self):
         """A callable without arguments making one call with the inputs as they are (raises located errors)."""
         program = object.__getattribute__(self, "_program")
-        return functools.partial(_run, object.__getattribute__(self, "_entry"), program._g,
-                                 object.__getattribute__(self, "_obj"), program)
+        entry, g, obj = object.__getattribute__(self, "_entry"), program._g, object.__getattribute__(self, "_obj")
 
-
-def _run(entry, g, obj, program):
-    code = entry(g, obj)
-    if code:
-        raise program.runtime_error(code)
+        def run() -> None:
+            code = entry(g, obj)
+            if code:
+                raise program.runtime_error(code)
+        return run
