@@ -24,10 +24,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "parity")
 
 import parity_multi  # noqa: E402
 
+from twin.resources import scl_sources  # noqa: E402
 from twin.transpiler import load_program  # noqa: E402
 from twin.transpiler import types as T
 
-REPO = Path(__file__).resolve().parents[1]
 
 
 def state(obj, t):
@@ -48,8 +48,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--temps", choices=("kept", "reset", "poison"), default="kept",
                         help="the VAR_TEMP policy of both programs (SclRuckig runs kept)")
     args = parser.parse_args(argv)
-    python = load_program(str(REPO / "scl"), temps=args.temps)
-    c = load_program(str(REPO / "scl"), temps=args.temps, backend="c")
+    sources = [str(f) for f in scl_sources()]   # the product sources (scl/bench times with RUNTIME)
+    python = load_program(*sources, temps=args.temps)
+    c = load_program(*sources, temps=args.temps, backend="c")
     if c.backend != "c":
         print("the C backend is not available", file=sys.stderr)
         return 2

@@ -22,6 +22,13 @@ def _solve_quartic(program, a, b, c, d):
     return [r["roots"][i] for i in range(r["RET_VAL"])], [r["roots"][i] for i in range(4)]
 
 
+def _shrink(program, n, l, h, coeffs):
+    """RuckigRootsShrinkInterval with the values at the bracket ends from RuckigRootsPolyEval, as its callers do."""
+    fl = program.call("RuckigRootsPolyEval", n=n, x=l, coeffs=coeffs)["RET_VAL"]
+    fh = program.call("RuckigRootsPolyEval", n=n, x=h, coeffs=coeffs)["RET_VAL"]
+    return program.call("RuckigRootsShrinkInterval", n=n, l=l, h=h, fl=fl, fh=fh, coeffs=coeffs)["RET_VAL"]
+
+
 def _separated(values, gap):
     s = sorted(values)
     return all(b - a > gap for a, b in zip(s, s[1:])) and all(abs(v) > gap for v in s)
@@ -115,6 +122,17 @@ def _poly_array(coeffs):
     return list(coeffs) + [0.0] * (7 - len(coeffs))
 
 
+def _poly_eval(coeffs, x):
+    """Ruckig's poly_eval: constant term first with a running power of x; shortcuts at x ~ 0 and x = 1."""
+    if abs(x) < 2.220446049250313e-16:
+        return coeffs[-1]
+    total, power = 0.0, 1.0
+    for c in reversed(coeffs):
+        total += c if x == 1.0 else c * power
+        power *= x
+    return total
+
+
 def test_poly_eval_matches_numpy_and_summation_order(program):
     rng = random.Random(4)
     for _ in range(200):
@@ -127,12 +145,7 @@ def test_poly_eval_matches_numpy_and_summation_order(program):
             assert value == coeffs[-1]
         else:
             assert abs(value - np.polyval(coeffs, x)) <= 1e-13 * max(1.0, scale)
-            # Ruckig's order: constant term first, running power of x
-            total, power = 0.0, 1.0
-            for c in reversed(coeffs):
-                total += c * power if x != 1.0 else c
-                power *= x
-            assert value == total
+        assert value == _poly_eval(coeffs, x)   # Ruckig's order: constant term first, running power of x
 
 
 def test_derivatives_match_numpy(program):
@@ -161,16 +174,69 @@ def test_shrink_interval_finds_the_bracketed_root(program):
         lo, hi = (roots[k] + low) / 2, (roots[k] + high) / 2
         coeffs = list(np.poly(roots))
         n = degree + 1
-        args = dict(n=n, coeffs=_poly_array(coeffs))
         for l, h in ((lo, hi), (hi, lo)):
-            found = program.call("RuckigRootsShrinkInterval", l=l, h=h, **args)["RET_VAL"]
+            found = _shrink(program, n, l, h, _poly_array(coeffs))
             assert abs(found - roots[k]) <= 1e-12, (roots, k, found)
 
 
 def test_shrink_interval_returns_an_exact_end(program):
     coeffs = [1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # x - 1
-    assert program.call("RuckigRootsShrinkInterval", n=2, l=1.0, h=3.0, coeffs=coeffs)["RET_VAL"] == 1.0
-    assert program.call("RuckigRootsShrinkInterval", n=2, l=-2.0, h=1.0, coeffs=coeffs)["RET_VAL"] == 1.0
+    assert _shrink(program, 2, 1.0, 3.0, coeffs) == 1.0
+    assert _shrink(program, 2, -2.0, 1.0, coeffs) == 1.0
+
+
+def _ruckig_shrink_interval(coeffs, l, h):
+    """Ruckig's shrink_interval (roots.hpp), step by step, as the oracle of the SCL's inline evaluation."""
+    fl, fh = _poly_eval(coeffs, l), _poly_eval(coeffs, h)
+    if fl == 0.0:
+        return l
+    if fh == 0.0:
+        return h
+    if fl > 0.0:
+        l, h = h, l
+    rts, dxold = (l + h) / 2, abs(h - l)
+    dx = dxold
+    n = len(coeffs)
+    deriv = [(n - 1 - i) * c for i, c in enumerate(coeffs[:-1])]
+    f, df = _poly_eval(coeffs, rts), _poly_eval(deriv, rts)
+    for _ in range(128):
+        if ((rts - h) * df - f) * ((rts - l) * df - f) > 0.0 or abs(2 * f) > abs(dxold * df):
+            dxold, dx = dx, (h - l) / 2
+            rts = l + dx
+            if l == rts:
+                break
+        else:
+            dxold, dx = dx, f / df
+            previous, rts = rts, rts - dx
+            if previous == rts:
+                break
+        if abs(dx) < 1e-14:
+            break
+        f, df = _poly_eval(coeffs, rts), _poly_eval(deriv, rts)
+        if f < 0.0:
+            l = rts
+        else:
+            h = rts
+    return rts
+
+
+def test_shrink_interval_is_ruckigs_bit_for_bit(program):
+    """The inline evaluation of polynomial and derivative gives exactly Ruckig's iterates, also for brackets
+    reaching x ~ 0 and x = 1 (the shortcuts of poly_eval) and roots at 0."""
+    rng = random.Random(8)
+    checked = 0
+    while checked < 300:
+        degree = rng.randint(1, 6)
+        roots = [rng.choice((0.0, 1.0, rng.uniform(-1e-15, 1e-15), rng.uniform(-3, 3))) if rng.random() < 0.3
+                 else rng.uniform(-3, 3) for _ in range(degree)]
+        coeffs = list(rng.uniform(0.1, 10) * np.poly(roots)) if degree > 1 else [rng.uniform(0.1, 10), -roots[0]]
+        coeffs = [float(c) for c in coeffs]
+        l, h = rng.choice((0.0, 1.0, rng.uniform(-4, 4))), rng.choice((1.0, rng.uniform(-4, 4)))
+        if not _poly_eval(coeffs, l) * _poly_eval(coeffs, h) < 0.0:
+            continue
+        assert _shrink(program, len(coeffs), l, h, _poly_array(coeffs)) == _ruckig_shrink_interval(coeffs, l, h), \
+            (coeffs, l, h)
+        checked += 1
 
 
 def test_cube_root(program):
