@@ -2,6 +2,7 @@
 boundaries and the position extrema."""
 
 import random
+import struct
 
 import pytest
 import ruckig
@@ -43,6 +44,47 @@ def _rest_to_rest(program):
 def test_integrate(program):
     r = program.call("RuckigProfileIntegrate", t=2.0, p0=1.0, v0=0.5, a0=-1.0, j=3.0)
     assert (r["p"], r["v"], r["a"]) == (1.0 + 2.0 * 0.5 + 4.0 * -1.0 / 2 + 8.0 * 3.0 / 6, 0.5 - 2.0 + 4.0 * 3.0 / 2, 5.0)
+
+
+def _bits(x):
+    return struct.pack("<d", x)
+
+
+def _ruckig_segment(t, p, v, a, j):
+    """One segment of Ruckig's integration (profile.hpp, check): p, v, a at its end."""
+    return p + t * (v + t * (a / 2 + t * j / 6)), v + t * (a + t * j / 2), a + t * j
+
+
+def test_integration_is_ruckigs_bit_for_bit(program):
+    """Integrate, the checks' loops: Ruckig's expressions bit for bit, signed zeros included (the zero-jerk
+    shortcut must not change a value)."""
+    rng = random.Random(12)
+    special = (0.0, -0.0, 1e-300, -1e-300)
+
+    def draw(scale):
+        return rng.choice(special) if rng.random() < 0.6 else rng.uniform(-scale, scale)
+
+    for _ in range(2000):
+        t, p0, v0, a0, j = draw(3.0), draw(5), draw(2), draw(2), draw(9)
+        t = -t if t < 0.0 else t   # a duration: positive, +0.0 or -0.0
+        r = program.call("RuckigProfileIntegrate", t=t, p0=p0, v0=v0, a0=a0, j=j)
+        assert [_bits(r[k]) for k in "pva"] == [_bits(x) for x in _ruckig_segment(t, p0, v0, a0, j)], (t, p0, v0, a0, j)
+    for signs in (UDDU, UDUD):
+        for _ in range(100):
+            prof = program.new("typeRuckigProfile")
+            for i in range(7):
+                prof.t[i] = rng.choice((0.0, -0.0, rng.uniform(0, 2)))
+            prof.p[0], prof.v[0], prof.a[0] = draw(5), draw(2), draw(2)
+            jf = rng.choice((1.0, -1.0)) * rng.uniform(0.1, 10)
+            _, got = _check(program, prof, _limit("NONE"), jf, 1e9, -1e9, 1e9, -1e9, signs=signs)
+            r = program.call("RuckigProfileCheckForVelocity", controlSigns=signs, limits=_limit("NONE"), jf=jf,
+                             aMax=1e9, aMin=-1e9, profile=prof)
+            for checked in (got, r["profile"]):
+                p, v, a = checked.p[0], checked.v[0], checked.a[0]
+                for i in range(7):
+                    p, v, a = _ruckig_segment(checked.t[i], p, v, a, checked.j[i])
+                    assert [_bits(checked.p[i + 1]), _bits(checked.v[i + 1]), _bits(checked.a[i + 1])] == \
+                        [_bits(p), _bits(v), _bits(a)], (signs, i)
 
 
 def test_check_accepts_and_integrates_rest_to_rest(program):
