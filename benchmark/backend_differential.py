@@ -1,7 +1,7 @@
 """Differential check of the transpiler's C backend against its Python backend on the shipped RuckigOtg.
 
     .venv/bin/python benchmark/backend_differential.py [--cases 100000] [--seed 1] [--state-every 10]
-        [--temps kept|reset|poison]
+        [--temps kept|reset|poison] [--base DIR]
 
 Random multi-axis OTG cases of every category of tests/parity/parity_multi.py run on one instance per
 backend: the case is written into both inputs, the FB is called disabled, then enabled for the new plan and
@@ -9,6 +9,11 @@ backend: the case is written into both inputs, the FB is called disabled, then e
 (IEEE doubles compared as their 64-bit patterns); every `--state-every`-th case compares the whole instance
 (all statics, trajectories, profiles) bit for bit too. Prints the counts and the first differences; exit
 code 1 on any difference.
+
+`--base DIR` compares other SCL sources (the product files directly in DIR, e.g. an earlier commit's
+`git archive <commit> scl | tar -x -C /tmp/base` -> /tmp/base/scl) with the shipped ones instead, both on the
+C backend: a change meant to keep every result bit for bit (an operation-count reduction) must show 0
+differences. The instance of DIR's RuckigOtg must have the same layout.
 """
 
 from __future__ import annotations
@@ -29,7 +34,6 @@ from twin.transpiler import load_program  # noqa: E402
 from twin.transpiler import types as T
 
 
-
 def state(obj, t):
     """A value of type `t` as nested tuples; reals as their IEEE bit patterns (NaN payloads included)."""
     if isinstance(t, T.ElemType):
@@ -47,16 +51,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--show", type=int, default=5)
     parser.add_argument("--temps", choices=("kept", "reset", "poison"), default="kept",
                         help="the VAR_TEMP policy of both programs (SclRuckig runs kept)")
+    parser.add_argument("--base", type=Path, help="compare the SCL sources in this directory with the shipped "
+                                                  "ones (both C backend) instead of the two backends")
     args = parser.parse_args(argv)
     sources = [str(f) for f in scl_sources()]   # the product sources (scl/bench times with RUNTIME)
-    python = load_program(*sources, temps=args.temps)
+    if args.base is not None:
+        if not args.base.is_dir():
+            print(f"--base: {args.base} is not a directory", file=sys.stderr)
+            return 2
+        base = [str(f) for f in scl_sources(args.base)]
+        reference = load_program(*base, temps=args.temps, backend="c")
+    else:
+        reference = load_program(*sources, temps=args.temps)
     c = load_program(*sources, temps=args.temps, backend="c")
-    if c.backend != "c":
+    if c.backend != "c" or args.base is not None and reference.backend != "c":
         print("the C backend is not available", file=sys.stderr)
         return 2
-    fbs = [python.instance("RuckigOtg"), c.instance("RuckigOtg")]
+    fbs = [reference.instance("RuckigOtg"), c.instance("RuckigOtg")]
     raws = [fb.raw for fb in fbs]
-    instance_type = python.blocks["RuckigOtg"].instance
+    instance_type = reference.blocks["RuckigOtg"].instance
     output_type = instance_type.field("output").type
     rng = random.Random(args.seed)
     calls = differences = states = 0

@@ -20,9 +20,10 @@ def scl_dir() -> Path:
     return _data("scl")
 
 
-def scl_sources() -> tuple[Path, ...]:
-    """The product sources of the OTG: the files directly in `scl/` (not `scl/bench/`, `scl/examples/`)."""
-    return tuple(f for f in sorted(scl_dir().iterdir())
+def scl_sources(directory: Path | None = None) -> tuple[Path, ...]:
+    """The product sources of the OTG: the files directly in `scl/` (not `scl/bench/`, `scl/examples/`), or
+    directly in `directory` (another copy of them)."""
+    return tuple(f for f in sorted((directory or scl_dir()).iterdir())
                  if f.is_file() and f.suffix.lower() in (".scl", ".udt", ".db", ".csv"))
 
 
