@@ -2,6 +2,7 @@
 
 import math
 import random
+import struct
 
 import numpy as np
 import pytest
@@ -32,6 +33,20 @@ def _shrink(program, n, l, h, coeffs):
 def _separated(values, gap):
     s = sorted(values)
     return all(b - a > gap for a, b in zip(s, s[1:])) and all(abs(v) > gap for v in s)
+
+
+def test_sort_positive_is_a_stable_sort_of_the_non_negative_candidates(program):
+    """The root set of the solvers: negatives and NaN dropped, equal values (+0.0 and -0.0) in their order,
+    entries beyond the count 0.0."""
+    rng = random.Random(9)
+    for _ in range(300):
+        n = rng.randint(0, 4)
+        candidates = [rng.choice((-1.5, 0.0, -0.0, math.nan, 2.0, rng.uniform(-3, 3))) for _ in range(n)]
+        r = program.call("RuckigRootsSortPositive", n=n, candidates=candidates + [7.0] * (4 - n))
+        expected = sorted(c for c in candidates if c >= 0.0)
+        assert r["RET_VAL"] == len(expected)
+        got = [r["roots"][i] for i in range(4)]
+        assert [struct.pack("<d", x) for x in got] == [struct.pack("<d", x) for x in expected + [0.0] * (4 - len(expected))], candidates
 
 
 def test_cubic_with_three_real_roots(program):
