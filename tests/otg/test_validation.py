@@ -131,7 +131,7 @@ def test_codes_are_distinct_and_da014_style():
     codes = status_codes()
     assert len(set(codes.values())) == len(codes)
     for name, code in codes.items():
-        assert code in (0x0000, 0x7000) or code & 0xFF00 in (0x8200, 0x8600), name
+        assert code in (0x0000, 0x7000, 0x7001) or code & 0xFF00 in (0x8200, 0x8600), name
 
 
 def test_every_parameter_error_is_tested():

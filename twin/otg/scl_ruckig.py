@@ -14,6 +14,7 @@ from twin.resources import scl_sources
 STATUS = {
     "DONE": 0x0000,
     "BUSY": 0x7000,
+    "CALCULATING": 0x7001,
     "STEP1_FAILED": 0x8601,
     "SYNCHRONIZATION_FAILED": 0x8602,
     "STEP2_FAILED": 0x8603,
@@ -35,7 +36,7 @@ _EXECUTION_RESULTS = {
 
 def result_of_status(status: int, done: bool) -> ruckig.Result:
     """The `ruckig.Result` a status word of "RuckigOtg" stands for."""
-    if status == 0x7000:
+    if status in (0x7000, 0x7001):
         return ruckig.Result.Working
     if status == 0x0000:
         return ruckig.Result.Finished if done else ruckig.Result.Working
@@ -69,6 +70,8 @@ class OutputParameter:
         self.new_calculation = False
         self.recalculation_count = 0
         self.status = 0
+        self.calculating = False  # bounded-cost mode: a calculation is in progress
+        self.calculation_cycles = 0  # bounded-cost mode: calls from the start of the last calculation to its takeover
         self.trajectory = Trajectory(dofs)
 
     def pass_to_input(self, inp: ruckig.InputParameter) -> None:
@@ -125,11 +128,14 @@ class SclRuckig:
     execution time on an S7-1500 CPU ("1516-3", ...) (Python backend only).
 
     `backend` is the transpiler's: "python" or "c" (the same results bit for bit, faster; without a C
-    compiler it warns and runs the Python backend)."""
+    compiler it warns and runs the Python backend).
+
+    `stages_per_cycle` > 0 is the FB's bounded-cost mode (docs/otg.md, "Bounded-cost mode"): a calculation
+    runs that many stages per update while the setpoints bridge it; 0 calculates in one update."""
 
     def __init__(self, dofs: int, delta_time: float, scl_paths: tuple[str, ...] | None = None,
                  current_state_tolerance: float = 0.0, temps: str = "kept", instrument: bool = False,
-                 backend: str = "python"):
+                 backend: str = "python", stages_per_cycle: int = 0):
         self.degrees_of_freedom = dofs
         self.delta_time = delta_time
         paths = tuple(scl_paths) if scl_paths else _default_scl_paths()
@@ -154,6 +160,7 @@ class SclRuckig:
         self._optional = [(flag, getattr(raw_in, name)) for flag, name in _OPTIONAL_FIELDS]
         self._setpoints = [getattr(self._raw.output, name) for name in _SETPOINT_FIELDS]
         self._raw.cycleTime = float(delta_time)
+        self._raw.stagesPerCycle = int(stages_per_cycle)
         self._position_window = (raw_in.minPosition, raw_in.maxPosition)
         self._open_low, self._open_high = [-_INF] * dofs, [_INF] * dofs
         self._run = self.fb.runner()
@@ -253,6 +260,8 @@ class SclRuckig:
         out.new_jerk = head(jerk, n)
         out.time = o.currentTime
         out.new_calculation = o.newCalculation
+        out.calculating = o.calculating
+        out.calculation_cycles = o.calculationCycles
         status = raw.status
         if out.new_calculation or status & 0x8000:  # a new trajectory, or the stop after an error
             out.recalculation_count = o.recalculationCount
