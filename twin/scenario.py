@@ -154,6 +154,8 @@ class OtgOptions(_Strict):
     state_tolerance: Length | None = None  # for feedback "encoder_tolerance"
     # axes planned by one OTG instance each, e.g. [[x, y], [z]]; default: one OTG for all axes
     groups: Annotated[list[Annotated[list[str], Field(min_length=1)]], Field(min_length=1)] | None = None
+    # > 0: the SCL FB's bounded-cost mode, that many calculation stages per PLC cycle (docs/otg.md)
+    stages_per_cycle: Annotated[int, Field(ge=0)] = 0
 
 
 # ---------------------------------------------------------------- sequence

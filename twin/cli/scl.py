@@ -4,7 +4,7 @@
                                               (--tia: also the strict TIA Portal rules, docs/scl-dialect.md)
   ruckig-twin scl bundle PATH... -o F.scl    one source, blocks in dependency order, for a one-step import
         [--bench]                             with the benchmark blocks of scl/bench/
-  ruckig-twin scl cost [--cpu 1516-3] [--dofs 4] [--cases N] [--seed S] [PATH...]
+  ruckig-twin scl cost [--cpu 1516-3] [--dofs 4] [--cases N] [--seed S] [--budget SECONDS] [PATH...]
                                               estimated S7-1500 execution time of one RuckigOtg call
         [--write-bench-cases F.db]            write DB RuckigBenchCases (scl/bench/) from the corpus instead
   ruckig-twin scl transpile PATH... -o F.py  write the generated Python module
@@ -45,6 +45,9 @@ def add_arguments(parser) -> None:
     cost.add_argument("--dofs", type=int, default=4, help="degrees of freedom of the corpus (default 4)")
     cost.add_argument("--cases", type=int, default=160, help="corpus cases (default 160)")
     cost.add_argument("--seed", type=int, default=1, help="corpus seed (default 1)")
+    cost.add_argument("--budget", type=float, metavar="SECONDS",
+                      help="bounded-cost mode: find the stagesPerCycle whose every call fits this budget [s] "
+                           "(e.g. 0.25e-3) and report the calls of the corpus with it")
     cost.add_argument("--write-bench-cases", metavar="PATH",
                       help="write the source of DB RuckigBenchCases (scl/bench/) from the corpus instead")
     parser.set_defaults(run=run)

@@ -51,6 +51,8 @@ def run_cost(args) -> int:
 
         return _write(args.write_bench_cases, bench_cases_source(args.dofs, args.seed, paths),
                       f"benchmark cases, {args.dofs} DoFs, seed {args.seed}")
+    if args.budget is not None:
+        return run_bounded(args, paths)
     calls = run_corpus(args.dofs, args.cases, args.seed, paths)
     calculating = [c for c in calls if c.calculating]
     steady = [c for c in calls if not c.calculating]
@@ -101,3 +103,76 @@ def _print_resources(checked, cpu: str) -> None:
               f"class (+1 for the calling OB); local data {otg.chain_local_bytes} of "
               f"{LOCAL_DATA_PER_PRIORITY_CLASS} bytes per priority class; instance DB {otg.instance_bytes} bytes "
               f"of {DATA_WORK_MEMORY[cpu]} bytes data work memory ({CPU_NAMES[cpu]})")
+
+
+def _window_estimates(calls, cpu: str, stages: int) -> float:
+    """The worst call [s] with `stages` per call, estimated from a corpus run with one stage per call: the calls
+    of a calculation taken `stages` at a time, less the per-call part (the cheapest call) counted once."""
+    times: dict[int, list[float]] = {}
+    for c in calls:
+        if c.calculation >= 0:
+            times.setdefault(c.calculation, []).append(estimate_seconds(c.counts, cpu))
+    base = min(t for seq in times.values() for t in seq)
+    return max(sum(seq[i:i + stages]) - (len(seq[i:i + stages]) - 1) * base
+               for seq in times.values() for i in range(0, len(seq), stages))
+
+
+def _fitting_stages(calls, cpu: str, budget: float, most: int) -> int:
+    """The largest stagesPerCycle (1 .. most) whose estimated worst call fits the budget; 0 when none does."""
+    best = 0
+    for stages in range(1, most + 1):
+        if _window_estimates(calls, cpu, stages) > budget:
+            break
+        best = stages
+    return best
+
+
+def run_bounded(args, paths: tuple[str, ...]) -> int:
+    """`scl cost --budget`: the stagesPerCycle that fits the budget per CPU and the corpus run with it on --cpu.
+    Exit code 1 when not even one stage per call fits on --cpu."""
+    from twin.otg.cost_corpus import run_corpus
+
+    if not args.budget > 0.0:
+        print(f"--budget: must be > 0 [s], got {args.budget}", file=sys.stderr)
+        return 2
+    most = _slots(paths, args.dofs)
+    one = run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=1)
+    print(f"RuckigOtg bounded-cost mode, {args.dofs} DoFs, budget {args.budget * 1e3:.3f} ms per call: "
+          f"{args.cases} corpus cases (seed {args.seed}), {most} stages per calculation")
+    print(f"{'CPU':<18} {'worst call, 1 stage [ms]':>24} {'stagesPerCycle':>14} {'latency [cycles]':>16}")
+    fitting = {}
+    for cpu in CPUS:
+        worst = max(estimate_seconds(c.counts, cpu) for c in one)
+        fitting[cpu] = _fitting_stages(one, cpu, args.budget, most)
+        latency = str(_calculation_calls(most, fitting[cpu])) if fitting[cpu] else "-"
+        mark = " <" if cpu == args.cpu else ""
+        print(f"{CPU_NAMES[cpu]:<18} {worst * 1e3:>24.3f} {fitting[cpu] or 'none':>14} {latency:>16}{mark}")
+    stages = fitting[args.cpu]
+    if not stages:
+        print(f"\nno stagesPerCycle fits {args.budget * 1e3:.3f} ms on {CPU_NAMES[args.cpu]}: its most expensive "
+              f"stage alone takes longer")
+        return 1
+    calls = one if stages == 1 else run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=stages)
+    while stages > 1 and max(estimate_seconds(c.counts, args.cpu) for c in calls) > args.budget:
+        stages -= 1   # the estimate from one stage per call was optimistic: verify one less
+        calls = run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=stages)
+    times = [estimate_seconds(c.counts, args.cpu) * 1e3 for c in calls]
+    calculating = [t for c, t in zip(calls, times) if c.calculating]
+    steady = [t for c, t in zip(calls, times) if not c.calculating]
+    print(f"\nstagesPerCycle {stages} on {CPU_NAMES[args.cpu]}: a calculation takes "
+          f"{_calculation_calls(most, stages)} calls; per call [ms] over {len(calls)} calls: worst "
+          f"{max(times):.3f}, calculating median {statistics.median(calculating):.3f} / p99 "
+          f"{_quantile(calculating, 0.99):.3f}, steady worst {max(steady):.3f} (budget {args.budget * 1e3:.3f})")
+    return 0 if max(times) <= args.budget * 1e3 else 1
+
+
+def _calculation_calls(slots: int, stages_per_cycle: int) -> int:
+    """Calls from the start of a bounded calculation to its takeover (output.calculationCycles of the FB)."""
+    return (slots + stages_per_cycle - 1) // stages_per_cycle
+
+
+def _slots(paths: tuple[str, ...], dofs: int) -> int:
+    """Stages of a bounded calculation: the start, those of "RuckigCalculateStage" and the takeover."""
+    from twin.transpiler import load_program
+
+    return load_program(*paths).call("RuckigCalculateStageCount", n=dofs)["RET_VAL"] + 2

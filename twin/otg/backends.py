@@ -81,8 +81,12 @@ class Otg:
         return int(self.output.status) if self.own_stop else result
 
 
-def make_otg(name: str, dofs: int, cycle_time: float, instrument: bool = False) -> Otg:
-    """`instrument`: count the SCL FB's operations per call (for `estimated_call_seconds`)."""
+def make_otg(name: str, dofs: int, cycle_time: float, instrument: bool = False, stages_per_cycle: int = 0) -> Otg:
+    """`instrument`: count the SCL FB's operations per call (for `estimated_call_seconds`); `stages_per_cycle`
+    > 0: the FB's bounded-cost mode (docs/otg.md)."""
+    if stages_per_cycle and name == "ruckig":
+        raise OtgUnavailable("otg.stages_per_cycle is the bounded-cost mode of the SCL FB; the 'ruckig' backend "
+                             "has none: run it with --otg scl or scl-c")
     if instrument and name != "scl":
         raise OtgUnavailable(f"plc.cpu estimates the execution time of the SCL FB from its counted operations; "
                              f"the {name!r} backend has none to count: run it with --otg scl")
@@ -92,7 +96,8 @@ def make_otg(name: str, dofs: int, cycle_time: float, instrument: bool = False) 
         try:
             from twin.otg import OutputParameter, SclRuckig
 
-            otg = SclRuckig(dofs, cycle_time, instrument=instrument, backend="c" if name == "scl-c" else "python")
+            otg = SclRuckig(dofs, cycle_time, instrument=instrument, backend="c" if name == "scl-c" else "python",
+                            stages_per_cycle=stages_per_cycle)
         except Exception as exc:  # missing module, or SCL sources that do not load
             raise OtgUnavailable(f"the SCL OTG backend is not available: {type(exc).__name__}: {exc}") from None
         return Otg(name, otg, ruckig.InputParameter(dofs), OutputParameter(dofs), own_stop=True)

@@ -5,6 +5,7 @@ velocity interface; and one steady call (no recalculation) per case."""
 
 from __future__ import annotations
 
+import itertools
 import random
 from dataclasses import dataclass, field
 
@@ -22,6 +23,7 @@ class CountedCall:
     calculating: bool  # the call calculated a new trajectory
     counts: dict[str, int] = field(default_factory=dict)
     case: int = 0      # index of the corpus case
+    calculation: int = -1  # serial number of the calculation the call belongs to (-1: none)
 
 
 def _limits(rng: random.Random, inp: ruckig.InputParameter, n: int) -> None:
@@ -79,26 +81,37 @@ def corpus_cases(dofs: int, cases: int, seed: int) -> list[CorpusCase]:
     return out
 
 
-def run_corpus(dofs: int, cases: int, seed: int, scl_paths: tuple[str, ...] | None = None) -> list[CountedCall]:
-    """Counted calls of the corpus: per case the first call (a calculation), for "retarget" cases the call
-    that retargets after its cycles of motion, and one steady call."""
-    otg = SclRuckig(dofs, CYCLE_TIME, scl_paths=scl_paths, instrument=True)
+def run_corpus(dofs: int, cases: int, seed: int, scl_paths: tuple[str, ...] | None = None,
+               stages_per_cycle: int = 0) -> list[CountedCall]:
+    """Counted calls of the corpus: per case the calls of the first calculation, for "retarget" cases those of
+    the calculation that retargets after its cycles of motion, and one steady call. A calculation is one call,
+    or with `stages_per_cycle` > 0 (the FB's bounded-cost mode) every call from its start to its takeover."""
+    otg = SclRuckig(dofs, CYCLE_TIME, scl_paths=scl_paths, instrument=True, stages_per_cycle=stages_per_cycle)
     out = OutputParameter(dofs)
     calls: list[CountedCall] = []
+    serials = itertools.count()
+
+    def calculation(kind: str, index: int) -> None:
+        serial = next(serials)
+        otg.update(inp, out)
+        calls.append(CountedCall(kind, True, otg.last_counts, index, serial))
+        while out.calculating:
+            out.pass_to_input(inp)
+            otg.update(inp, out)
+            calls.append(CountedCall(kind, True, otg.last_counts, index, serial))
+
     for index, case in enumerate(corpus_cases(dofs, cases, seed)):
         inp = case.input
         otg.reset()
-        otg.update(inp, out)
-        calls.append(CountedCall(case.kind, out.new_calculation, otg.last_counts, index))
+        calculation(case.kind, index)
         if case.retarget_cycles:
             for _ in range(case.retarget_cycles):
                 out.pass_to_input(inp)
                 otg.update(inp, out)
             out.pass_to_input(inp)
             inp.target_position = list(case.retarget_position)
-            otg.update(inp, out)
-            calls.append(CountedCall(case.kind, out.new_calculation, otg.last_counts, index))
+            calculation(case.kind, index)
         out.pass_to_input(inp)
         otg.update(inp, out)
-        calls.append(CountedCall(case.kind, out.new_calculation, otg.last_counts, index))
+        calls.append(CountedCall(case.kind, out.new_calculation or out.calculating, otg.last_counts, index))
     return calls

@@ -136,8 +136,9 @@ def _worse(a: int, b: int) -> bool:
 
 
 def make_otg_for(backend: str, dofs: int, cycle_time: float, groups: Sequence[Sequence[int]] | None,
-                 instrument: bool = False) -> OtgBackend:
+                 instrument: bool = False, stages_per_cycle: int = 0) -> OtgBackend:
     """One OTG for all `dofs` axes, or one per group of axis indices behind a `GroupedOtg`."""
     if groups is None:
-        return make_otg(backend, dofs, cycle_time, instrument)
-    return GroupedOtg(backend, dofs, [(g, make_otg(backend, len(g), cycle_time, instrument)) for g in groups])
+        return make_otg(backend, dofs, cycle_time, instrument, stages_per_cycle)
+    return GroupedOtg(backend, dofs, [(g, make_otg(backend, len(g), cycle_time, instrument, stages_per_cycle))
+                                      for g in groups])

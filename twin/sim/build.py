@@ -99,7 +99,8 @@ def build_otg(s: Scenario, backend: str) -> OtgBackend:
     `GroupedOtg`), its input set to the start state and the limits."""
     names = list(s.axes)
     groups = None if s.otg.groups is None else [[names.index(a) for a in group] for group in s.otg.groups]
-    otg = make_otg_for(backend, len(names), s.cycle_time, groups, instrument=s.plc.cpu is not None)
+    otg = make_otg_for(backend, len(names), s.cycle_time, groups, instrument=s.plc.cpu is not None,
+                       stages_per_cycle=s.otg.stages_per_cycle)
     inp = otg.input
     axes = list(s.axes.values())
     start = [a.start for a in axes]
