@@ -1,13 +1,14 @@
 """Parity fuzzing of the SCL OTG against ruckig on any number of random cases.
 
-    .venv/bin/python benchmark/parity_fuzz.py --cases 100000 [--kind step1|step2|both|multi|states|all] [--seed 1]
-        [--backend python|c]
+    .venv/bin/python benchmark/parity_fuzz.py --cases 100000 [--kind step1|step2|both|multi|states|bounded|all]
+        [--seed 1] [--backend python|c]
 
 step1/step2: single-DoF cases (parity_harness.py). multi: 1-4 DoFs over all categories of issue 4
 (parity_multi.py), --cases in total (split evenly, the first categories get the remainder; category i
 draws with seed S + i), reported per category. states: the trajectory-state pool (--cases
 states, 5 per reference trajectory; --libm-cbrt swaps the C library's cube root into the generated code
-as a diagnostic). Prints cases, failures on either side, duration mismatches, identical-family share,
+as a diagnostic). bounded: the bounded-cost mode against ruckig's delayed plan (parity_bounded.py; not part of
+"all"). Prints cases, failures on either side, duration mismatches, identical-family share,
 cases per second, and the first failing inputs (repr, reproducible). Exit code 1 when any case fails.
 """
 
@@ -23,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "parity")
 
 import math  # noqa: E402
 
+import parity_bounded  # noqa: E402
 import parity_multi  # noqa: E402
 from parity_harness import SclCalculator, run  # noqa: E402
 
@@ -65,10 +67,20 @@ def _multi(args, states: bool) -> bool:
     return bool(total.failures)
 
 
+def _bounded(args) -> bool:
+    start = time.perf_counter()
+    outcomes, stats = parity_bounded.run(parity_bounded.BoundedRunner(backend=args.backend), args.cases, args.seed)
+    elapsed = time.perf_counter() - start
+    print(f"bounded: {args.cases} calculations, {stats}, {args.cases / elapsed:.0f} cases/s ({elapsed:.1f} s)")
+    for outcome in [o for o in outcomes if o.failures][: args.show]:
+        print(f"  FAIL {parity_bounded.describe(outcome)}")
+    return bool(stats["failures"])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=10_000, help="cases per kind")
-    parser.add_argument("--kind", choices=("step1", "step2", "both", "multi", "states", "all"), default="both")
+    parser.add_argument("--kind", choices=("step1", "step2", "both", "multi", "states", "bounded", "all"), default="both")
     parser.add_argument("--libm-cbrt", action="store_true", help="multi/states: C library cbrt in the SCL (diagnostic)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--backend", choices=("python", "c"), default="python", help="the transpiler's backend")
@@ -79,6 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.cases < 1:
         parser.error("--cases must be at least 1")
 
+    if args.kind == "bounded":
+        return 1 if _bounded(args) else 0
     failed = False
     if args.kind in ("multi", "states", "all"):
         if args.kind in ("multi", "all"):

@@ -1,0 +1,111 @@
+"""The bounded-cost mode of FB RuckigOtg (stagesPerCycle > 0): what the FB reports while a calculation runs,
+when the new trajectory takes over, restarts and errors; `scl cost --budget`: the stagesPerCycle that fits a
+budget, and every call of the corpus within it. Parity with ruckig's delayed plan: tests/parity/test_bounded_mode.py."""
+
+from __future__ import annotations
+
+import ruckig
+
+from twin.cli import main
+from twin.cli.scl_cost import _fitting_stages
+from twin.otg.cost_corpus import run_corpus
+from twin.otg.scl_ruckig import OutputParameter, SclRuckig, result_of_status
+from twin.transpiler.cost import estimate_seconds
+
+CALCULATING = 0x7001
+
+
+def _input(dofs: int) -> ruckig.InputParameter:
+    inp = ruckig.InputParameter(dofs)
+    inp.current_position = [0.1 * d for d in range(dofs)]
+    inp.target_position = [1.0 + d for d in range(dofs)]
+    inp.max_velocity = [1.0] * dofs
+    inp.max_acceleration = [2.0] * dofs
+    inp.max_jerk = [10.0] * dofs
+    return inp
+
+
+def _calculation(otg: SclRuckig, inp, out) -> list[tuple[int, bool, bool]]:
+    """(status, calculating, new_calculation) of every call until a calculation concludes."""
+    calls = []
+    while True:
+        otg.update(inp, out)
+        calls.append((out.status, out.calculating, out.new_calculation))
+        out.pass_to_input(inp)
+        if not out.calculating:
+            return calls
+
+
+def test_a_calculation_takes_its_announced_calls_and_reports_calculating_meanwhile():
+    for dofs, stages in ((4, 1), (4, 5), (2, 3), (1, 40)):
+        otg, out, inp = SclRuckig(dofs, 0.001, stages_per_cycle=stages), OutputParameter(dofs), _input(dofs)
+        calls = _calculation(otg, inp, out)
+        latency = out.calculation_cycles
+        assert latency == -(-(17 * dofs + 4) // stages) == len(calls)
+        assert calls[:-1] == [(CALCULATING, True, False)] * (latency - 1)
+        assert calls[-1] == (0x7000, False, True) and out.recalculation_count == 1
+        assert result_of_status(CALCULATING, False) == ruckig.Result.Working
+        # meanwhile the setpoints held the start state (a stop from rest)
+        assert out.time == 0.001
+        otg.update(inp, out)
+        assert not out.new_calculation and out.status == 0x7000
+
+
+def test_a_new_target_while_calculating_restarts_and_the_active_trajectory_continues():
+    otg, out, inp = SclRuckig(2, 0.001, stages_per_cycle=2), OutputParameter(2), _input(2)
+    _calculation(otg, inp, out)
+    for _ in range(100):
+        otg.update(inp, out)
+        out.pass_to_input(inp)
+    inp.target_position = [-1.0, 0.5]
+    otg.update(inp, out)
+    out.pass_to_input(inp)
+    first_time = out.time
+    for _ in range(5):
+        otg.update(inp, out)
+        out.pass_to_input(inp)
+    inp.target_position = [-2.0, 0.5]   # restart
+    calls = _calculation(otg, inp, out)
+    assert len(calls) == out.calculation_cycles == 19
+    # until the takeover the setpoints followed the first trajectory, 0.001 s a call
+    assert abs(first_time - 0.102) < 1e-12 and out.time == 0.001 and out.new_calculation
+
+
+def test_an_invalid_input_is_an_error_at_once_and_disable_ends_a_calculation():
+    otg, out, inp = SclRuckig(2, 0.001, stages_per_cycle=1), OutputParameter(2), _input(2)
+    inp.max_velocity = [-1.0, 1.0]
+    assert otg.update(inp, out) == ruckig.Result.ErrorInvalidInput and not out.calculating
+    inp.max_velocity = [1.0, 1.0]
+    otg.update(inp, out)
+    assert out.calculating
+    otg.disable()
+    otg.update(inp, out)
+    assert out.calculating and out.calculation_cycles == 38   # a new calculation, from its first stage
+
+
+def test_off_is_one_call():
+    otg, out, inp = SclRuckig(3, 0.001), OutputParameter(3), _input(3)
+    otg.update(inp, out)
+    assert out.new_calculation and not out.calculating and out.calculation_cycles == 0
+
+
+def test_every_call_fits_the_budget_with_the_stages_that_fit():
+    calls = run_corpus(4, 16, seed=3, stages_per_cycle=1)
+    for cpu, budget in (("1518-4", 0.25e-3), ("1518-4", 0.05e-3), ("1516-3", 0.6e-3)):
+        stages = _fitting_stages(calls, cpu, budget, 72)
+        assert stages >= 1
+        checked = calls if stages == 1 else run_corpus(4, 16, seed=3, stages_per_cycle=stages)
+        worst = max(estimate_seconds(c.counts, cpu) for c in checked)
+        assert worst <= budget, (cpu, budget, stages)
+    # one call of the same corpus without the mode does not fit
+    assert max(estimate_seconds(c.counts, "1516-3") for c in run_corpus(4, 16, seed=3)) > 0.6e-3
+
+
+def test_cli_budget_reports_the_fitting_stages_and_fails_where_none_fits(capsys):
+    assert main(["scl", "cost", "--cpu", "1518-4", "--dofs", "3", "--cases", "8", "--budget", "0.1e-3"]) == 0
+    out = capsys.readouterr().out
+    assert "stagesPerCycle" in out and "budget 0.100" in out and "CPU 1511-1" in out
+    assert main(["scl", "cost", "--cpu", "1511-1", "--dofs", "3", "--cases", "8", "--budget", "0.25e-3"]) == 1
+    assert "no stagesPerCycle fits 0.250 ms on CPU 1511-1" in capsys.readouterr().out
+    assert main(["scl", "cost", "--budget", "0"]) == 2
+    assert "--budget: must be > 0" in capsys.readouterr().err
