@@ -1,5 +1,6 @@
-# XYZ pick-and-place of xyz_pick_place.yaml on a smaller PLC: a CPU 1515-2 cannot calculate a retarget within
-# the 1 ms cycle, so the SCL OTG spreads every calculation over PLC cycles (bounded-cost mode).
+# XYZ pick-and-place of xyz_pick_place.yaml on a smaller PLC: on a CPU 1515-2 the one-call FB's calculations
+# overrun the 1 ms cycle (estimated), so the SCL OTG spreads every calculation over PLC cycles (bounded-cost
+# mode); the worst call of these moves then fits (arbitrary retargets need a 2 ms cycle, docs/otg.md).
 name: xyz-pick-place-bounded
 description: XYZ pick-and-place on a CPU 1515-2 in a 1 ms cycle, the SCL OTG in its bounded-cost mode (one stage per cycle)
 model: ../models/gantry_xyz.xml
