@@ -6,6 +6,9 @@ replaying against the current SCL is a regression check after changing it. On cy
 the log and the replay report an OTG error, only the result is compared: the twin logs the setpoint
 it held, not the OTG's output.
 
+A run recorded in the FB's bounded-cost mode replays only into the SCL backends, in the same mode (the
+`ruckig` package plans at once, not over PLC cycles).
+
 A run recorded with the FB's `currentStateTolerance` (feedback `encoder_tolerance`) replays into a
 backend without it (the `ruckig` package) by the FB's rule: when every DoF's current position lies
 within the tolerance of the backend's own last setpoint (velocity and acceleration equal), that
@@ -98,7 +101,8 @@ def _summarize(name: str, dev: np.ndarray, tolerance: float) -> FieldDeviation:
 def replay(run: Run, against: str = "ruckig", tolerance: float = 1e-9) -> ReplayReport:
     """Raises `twin.otg.backends.OtgUnavailable` when `against` cannot be constructed here."""
     groups = json.loads(run.info["otg_groups"]) if "otg_groups" in run.info else None
-    otg = make_otg_for(against, run.dofs, run.cycle_time, groups)
+    otg = make_otg_for(against, run.dofs, run.cycle_time, groups,
+                       stages_per_cycle=int(run.info.get("otg_stages_per_cycle", 0)))
     state_tolerance = float(run.info.get(STATE_TOLERANCE_KEY, 0.0))
     emulate = state_tolerance > 0 and not otg.supports_state_tolerance
     if state_tolerance > 0 and not emulate:

@@ -25,7 +25,9 @@ SCENARIOS = sorted(p for p in (Path(__file__).parents[2] / "scenarios").glob("*.
 def test_scenario_log(scenario, tmp_path):
     path = tmp_path / f"{scenario.stem}.mcap"
     loaded = load_scenario(scenario)
-    twin = build_twin(loaded, "ruckig" if loaded.scenario.plc.program is None else "scl")  # an SCL program needs scl
+    # an SCL program, an execution-time estimate and the bounded-cost mode need the SCL FB
+    plc, bounded = loaded.scenario.plc, loaded.scenario.otg.stages_per_cycle > 0
+    twin = build_twin(loaded, "scl" if plc.program is not None or plc.cpu is not None or bounded else "ruckig")
     result = twin.run([McapRecorder(path, encoding="json")], None, {"feedback": twin.scenario.otg.feedback})
 
     assert validate(path) == []
@@ -43,7 +45,7 @@ def test_scenario_log(scenario, tmp_path):
     assert run.axis_names == result.drive_names and run.info["feedback"] == twin.scenario.otg.feedback
     assert run.attachments[scenario.name] == scenario.read_bytes()
 
-    report = replay(run, "ruckig", 0.0)
+    report = replay(run, "scl" if bounded else "ruckig", 0.0)   # a bounded run replays into the FB's mode only
     assert report.passed, [f for f in report.fields if f.first_diverging_cycle is not None]
 
     doctor = shutil.which("pymcap-cli")

@@ -1,5 +1,5 @@
 """The bounded-cost mode of RuckigOtg against ruckig's delayed plan (tests/parity/parity_bounded.py), and both
-transpiler backends bit for bit in it. Its per-call cost against a budget: tests/otg/test_bounded_cost.py."""
+transpiler backends bit for bit in it. FB behaviour and the per-call cost against a budget: tests/otg/test_bounded_fb.py."""
 
 from __future__ import annotations
 

@@ -86,7 +86,7 @@ def make_otg(name: str, dofs: int, cycle_time: float, instrument: bool = False, 
     > 0: the FB's bounded-cost mode (docs/otg.md)."""
     if stages_per_cycle and name == "ruckig":
         raise OtgUnavailable("otg.stages_per_cycle is the bounded-cost mode of the SCL FB; the 'ruckig' backend "
-                             "has none: run it with --otg scl or scl-c")
+                             "has none: use the scl or scl-c backend")
     if instrument and name != "scl":
         raise OtgUnavailable(f"plc.cpu estimates the execution time of the SCL FB from its counted operations; "
                              f"the {name!r} backend has none to count: run it with --otg scl")

@@ -141,11 +141,14 @@ class Twin:
 
     def run_info(self, metadata: dict[str, str]) -> RunInfo:
         """Static facts for the recorders; metadata gains the feedback mode, the drive mode and, for
-        `encoder_tolerance`, the FB's current-state tolerance (a replay needs it)."""
+        `encoder_tolerance`, the FB's current-state tolerance, for the bounded-cost mode its stages per cycle
+        (a replay needs them)."""
         s, loaded = self.scenario, self.loaded
         metadata = {**metadata, "feedback": s.otg.feedback, "drive_mode": s.drive.mode}
         if s.otg.feedback == "encoder_tolerance":
             metadata["current_state_tolerance"] = repr(s.otg.state_tolerance)
+        if s.otg.stages_per_cycle:
+            metadata["otg_stages_per_cycle"] = str(s.otg.stages_per_cycle)
         if s.otg.groups is not None:
             names = list(s.axes)
             metadata["otg_groups"] = json.dumps([[names.index(a) for a in group] for group in s.otg.groups])
