@@ -139,14 +139,14 @@ def run_bounded(args, paths: tuple[str, ...]) -> int:
     one = run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=1)
     print(f"RuckigOtg bounded-cost mode, {args.dofs} DoFs, budget {args.budget * 1e3:.3f} ms per call: "
           f"{args.cases} corpus cases (seed {args.seed}), {most} stages per calculation")
-    print(f"{'CPU':<18} {'worst call, 1 stage [ms]':>24} {'stagesPerCycle':>14} {'latency [cycles]':>16}")
+    print(f"{'CPU':<18} {'worst call, 1 stage [ms]':>24} {'stagesPerCycle (est.)':>21} {'latency [cycles]':>16}")
     fitting = {}
     for cpu in CPUS:
         worst = max(estimate_seconds(c.counts, cpu) for c in one)
         fitting[cpu] = _fitting_stages(one, cpu, args.budget, most)
         latency = str(_calculation_calls(most, fitting[cpu])) if fitting[cpu] else "-"
         mark = " <" if cpu == args.cpu else ""
-        print(f"{CPU_NAMES[cpu]:<18} {worst * 1e3:>24.3f} {fitting[cpu] or 'none':>14} {latency:>16}{mark}")
+        print(f"{CPU_NAMES[cpu]:<18} {worst * 1e3:>24.3f} {fitting[cpu] or 'none':>21} {latency:>16}{mark}")
     stages = fitting[args.cpu]
     if not stages:
         print(f"\nno stagesPerCycle fits {args.budget * 1e3:.3f} ms on {CPU_NAMES[args.cpu]}: its most expensive "
