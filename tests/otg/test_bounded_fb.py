@@ -25,28 +25,33 @@ def _input(dofs: int) -> ruckig.InputParameter:
     return inp
 
 
-def _calculation(otg: SclRuckig, inp, out) -> list[tuple[int, bool, bool]]:
-    """(status, calculating, new_calculation) of every call until a calculation concludes."""
+def _calculation(otg: SclRuckig, inp, out, setpoints: list | None = None) -> list[tuple[int, bool, bool]]:
+    """(status, calculating, new_calculation) of every call until a calculation concludes; `setpoints` gets
+    (position, velocity) of each call."""
     calls = []
     while True:
         otg.update(inp, out)
         calls.append((out.status, out.calculating, out.new_calculation))
+        if setpoints is not None:
+            setpoints.append((out.new_position, out.new_velocity))
         out.pass_to_input(inp)
         if not out.calculating:
             return calls
 
 
 def test_a_calculation_takes_its_announced_calls_and_reports_calculating_meanwhile():
-    for dofs, stages in ((4, 1), (4, 5), (2, 3), (1, 40)):
+    for dofs, stages in ((4, 1), (4, 5), (2, 3), (1, 40), (4, 32767)):
         otg, out, inp = SclRuckig(dofs, 0.001, stages_per_cycle=stages), OutputParameter(dofs), _input(dofs)
-        calls = _calculation(otg, inp, out)
+        start, setpoints = list(inp.current_position), []
+        calls = _calculation(otg, inp, out, setpoints)
         latency = out.calculation_cycles
         assert latency == -(-(6 * dofs + 4) // stages) == len(calls)
         assert calls[:-1] == [(CALCULATING, True, False)] * (latency - 1)
         assert calls[-1] == (0x7000, False, True) and out.recalculation_count == 1
         assert result_of_status(CALCULATING, False) == ruckig.Result.Working
-        # meanwhile the setpoints held the start state (a stop from rest)
-        assert out.time == 0.001
+        # meanwhile the setpoints held the start state (a stop from rest); the takeover samples one cycle in
+        assert setpoints[:-1] == [(start, [0.0] * dofs)] * (latency - 1)
+        assert out.time == 0.001 and setpoints[-1][0] != start
         otg.update(inp, out)
         assert not out.new_calculation and out.status == 0x7000
 
@@ -109,3 +114,23 @@ def test_cli_budget_reports_the_fitting_stages_and_fails_where_none_fits(capsys)
     assert "no stagesPerCycle fits 0.250 ms on CPU 1511-1" in capsys.readouterr().out
     assert main(["scl", "cost", "--budget", "0"]) == 2
     assert "--budget: must be > 0" in capsys.readouterr().err
+
+
+def test_a_current_state_off_the_setpoints_is_bridged_by_a_stop_from_it():
+    otg, out, inp = SclRuckig(1, 0.001, stages_per_cycle=1), OutputParameter(1), _input(1)
+    _calculation(otg, inp, out)
+    for _ in range(300):
+        otg.update(inp, out)
+        out.pass_to_input(inp)
+    v = out.new_velocity[0]
+    inp.current_position = [inp.current_position[0] + 0.01]   # a measured position off the setpoint
+    measured = inp.current_position[0]
+    otg.update(inp, out)
+    assert out.calculating and v > 0.1
+    assert abs(out.new_position[0] - (measured + v * 0.001)) < 1e-5   # on from the measured state, braking
+    jerks = [out.new_jerk[0]]
+    for _ in range(out.calculation_cycles - 2):
+        out.pass_to_input(inp)
+        otg.update(inp, out)
+        jerks.append(out.new_jerk[0])
+    assert out.calculating and jerks == [-10.0] * (out.calculation_cycles - 1)   # the stop's jerk, not the plan's
