@@ -155,7 +155,7 @@ class OtgOptions(_Strict):
     # axes planned by one OTG instance each, e.g. [[x, y], [z]]; default: one OTG for all axes
     groups: Annotated[list[Annotated[list[str], Field(min_length=1)]], Field(min_length=1)] | None = None
     # > 0: the SCL FB's bounded-cost mode, that many calculation stages per PLC cycle (docs/otg.md)
-    stages_per_cycle: Annotated[int, Field(ge=0)] = 0
+    stages_per_cycle: Annotated[int, Field(ge=0, le=32767)] = 0   # the FB input is an Int
 
 
 # ---------------------------------------------------------------- sequence
