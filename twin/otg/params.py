@@ -61,7 +61,6 @@ class ListMemory:
         self.n = n
         self.unpack = unpack  # unpack(array, n): the first n entries as a new list
 
-
     def put(self, array, values, name: str) -> None:
         """Write floats, checked."""
         try:
@@ -349,6 +348,16 @@ class SclOutput:
     @property
     def recalculation_count(self) -> int:
         return self._o.recalculationCount
+
+    @property
+    def calculating(self) -> bool:
+        """Bounded-cost mode: a calculation is in progress."""
+        return bool(self._o.calculating)
+
+    @property
+    def calculation_cycles(self) -> int:
+        """Bounded-cost mode: calls from the start of the last calculation to its takeover."""
+        return self._o.calculationCycles
 
     @property
     def status(self) -> int:

@@ -16,6 +16,7 @@ from twin.resources import scl_sources
 STATUS = {
     "DONE": 0x0000,
     "BUSY": 0x7000,
+    "CALCULATING": 0x7001,
     "STEP1_FAILED": 0x8601,
     "SYNCHRONIZATION_FAILED": 0x8602,
     "STEP2_FAILED": 0x8603,
@@ -40,7 +41,7 @@ _WORKING = ruckig.Result.Working
 
 def result_of_status(status: int, done: bool) -> ruckig.Result:
     """The `ruckig.Result` a status word of "RuckigOtg" stands for."""
-    if status == 0x7000:
+    if status in (0x7000, 0x7001):
         return ruckig.Result.Working
     if status == 0x0000:
         return ruckig.Result.Finished if done else ruckig.Result.Working
@@ -75,6 +76,8 @@ class OutputParameter:
         self.new_calculation = False
         self.recalculation_count = 0
         self.status = 0
+        self.calculating = False  # bounded-cost mode: a calculation is in progress
+        self.calculation_cycles = 0  # bounded-cost mode: calls from the start of the last calculation to its takeover
         self.trajectory = Trajectory(dofs)
 
     def fill(self, fb: SclOutput) -> None:
@@ -84,6 +87,7 @@ class OutputParameter:
         self.new_acceleration, self.new_jerk = fb.new_acceleration, fb.new_jerk
         self.time = fb.time
         self.new_calculation = fb.new_calculation
+        self.calculating, self.calculation_cycles = fb.calculating, fb.calculation_cycles
         status = self.status = fb.status
         if self.new_calculation or status & 0x8000:
             self.recalculation_count = fb.recalculation_count
@@ -128,11 +132,14 @@ class SclRuckig:
     execution time on an S7-1500 CPU ("1516-3", ...) (Python backend only).
 
     `backend` is the transpiler's: "python" or "c" (the same results bit for bit, faster; without a C
-    compiler it warns and runs the Python backend)."""
+    compiler it warns and runs the Python backend).
+
+    `stages_per_cycle` > 0 is the FB's bounded-cost mode (docs/otg.md, "Bounded-cost mode"): a calculation
+    runs that many stages per update while the setpoints bridge it; 0 calculates in one update."""
 
     def __init__(self, dofs: int, delta_time: float, scl_paths: tuple[str, ...] | None = None,
                  current_state_tolerance: float = 0.0, temps: str = "kept", instrument: bool = False,
-                 backend: str = "python"):
+                 backend: str = "python", stages_per_cycle: int = 0):
         self.degrees_of_freedom = dofs
         self.delta_time = delta_time
         paths = tuple(scl_paths) if scl_paths else _default_scl_paths()
@@ -151,6 +158,7 @@ class SclRuckig:
         self._raw = self.fb.raw
         self._raw.input.nDofs = dofs
         self._raw.cycleTime = float(delta_time)
+        self._raw.stagesPerCycle = int(stages_per_cycle)
         memory = CMemory(dofs, self.program) if self.backend == "c" else ListMemory(dofs)
         self.input = SclInput(self._raw, memory)
         self.output = SclOutput(self._raw, memory, self.input)
