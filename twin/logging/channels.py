@@ -13,12 +13,17 @@ from __future__ import annotations
 import math
 import struct
 from itertools import chain
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from twin.logging import official_schemas
 from twin.logging.cdr import ENCAPSULATION, Field, FixedMessage
 from twin.otg import contract as otg_fields
 from twin.otg.contract import enum_value
+
+if TYPE_CHECKING:
+    from twin.sim.recording import CycleBatch
 
 TOPIC_INPUT = "/otg/input"
 TOPIC_OUTPUT = "/otg/output"
@@ -206,6 +211,77 @@ class CycleEncoder:
 
     def encode_axes(self, record) -> bytes:
         return self._axes_pack(self._encapsulation, record.time, *chain.from_iterable(record.axes), record.index)
+
+
+class BatchEncoder:
+    """Packs the input, output and axes messages of every cycle of a `CycleBatch` at once, as
+    numpy columns written into the messages' structured dtypes: the same bytes that
+    `CycleEncoder` packs from those cycles' records (the static input and the output's limits
+    are packed by it once per input revision)."""
+
+    def __init__(self, records: CycleEncoder):
+        self.records = records
+        self._revisions: dict[int, tuple[np.ndarray, tuple[float, ...]]] = {}  # revision → input template, limits
+        self._header = np.frombuffer(ENCAPSULATION, np.uint8)
+
+    def _revision(self, revision: int, static: dict[str, Any], dofs: int) -> tuple[np.ndarray, tuple[float, ...]]:
+        known = self._revisions.get(revision)
+        if known is None:
+            zeros = [0.0] * dofs  # the current state and time are written over for each cycle
+            d = {**static, "current_position": zeros, "current_velocity": zeros, "current_acceleration": zeros}
+            known = self._revisions[revision] = (np.frombuffer(self.records.pack_input(0, 0.0, d), np.uint8),
+                                                 self.records._output_limits(d))
+        return known
+
+    def encode(self, batch: CycleBatch) -> tuple[np.ndarray, list[np.ndarray]]:
+        """(log times [ns], [input, output, axes] messages as (cycles, size) byte arrays)."""
+        rows, layout = batch.rows, batch.layout
+        n, dofs = len(rows), layout.dofs
+        index = np.arange(batch.start, batch.start + n)
+        sim_time = (index + 1) * layout.cycle_time  # as CycleRecord.time
+        stamps = EPOCH_NS + np.rint(sim_time * 1e9).astype(np.int64)  # log_time: round() is half-even too
+        revisions, which = np.unique(rows["input_revision"], return_inverse=True)
+        templates, limits = zip(*(self._revision(int(r), batch.inputs[int(r)], dofs) for r in revisions))
+
+        inputs = np.stack(templates)[which]
+        message = inputs.view(self.records.input.dtype)[:, 0]
+        message["sim_time"] = sim_time
+        for k, name in enumerate(("current_position", "current_velocity", "current_acceleration")):
+            message[name] = rows["current"][:, k]
+        message["cycle"] = index
+
+        outputs, message = self._blank(self.records.output, n)
+        message["sim_time"] = sim_time
+        for k, name in enumerate(otg_fields.OUTPUT_VECTORS):
+            message[name] = rows["setpoint"][:, k]
+        limit = np.array(limits)[which]
+        for k, name in enumerate(OUTPUT_LIMIT_FIELDS):
+            message[name] = limit[:, k * dofs: (k + 1) * dofs]
+        message["time"] = rows["output_time"]
+        message["trajectory_duration"] = rows["trajectory_duration"]
+        message["otg_compute_time"] = rows["compute_time"]
+        for name in ("result", "status", "new_calculation", "recalculated"):
+            message[name] = rows[name]
+        message["cycle"] = index
+
+        axes, message = self._blank(self.records.axes, n)
+        message["sim_time"] = sim_time
+        message["cycle"] = index
+        drive = message["axes"]
+        setpoint = rows["setpoint"][:, :, layout.drive_axis]  # (cycles, p v a j, drives)
+        for k, name in enumerate(AXIS_FIELDS[:4]):
+            drive[name] = setpoint[:, k]
+        drive["measured_position"] = rows["encoder_position"]
+        drive["measured_velocity"] = rows["encoder_velocity"]
+        drive["following_error"] = setpoint[:, 0] - rows["motor_position"]
+        drive["effort"] = rows["effort"]
+        return stamps, [inputs, outputs, axes]
+
+    def _blank(self, kind: FixedMessage, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """n messages of zeros with their encapsulation header: the bytes and the structured view."""
+        raw = np.zeros((n, kind.struct.size), np.uint8)
+        raw[:, : len(ENCAPSULATION)] = self._header
+        return raw, raw.view(kind.dtype)[:, 0]
 
 
 SCENE_SCHEMA_NAME = "foxglove.SceneUpdate"

@@ -202,6 +202,7 @@ class FrameTransformsMessage:
         fmt, offset = ["<4sI"], 4
         self.strings = []  # per frame: (length, bytes) of the parent and the child frame id
         self._pose_offsets = []  # byte offset (in the message) of each frame's 7 doubles
+        self._stamp_offsets = []  # byte offset of each frame's stamp (int32 sec, uint32 nsec)
 
         def pad(alignment: int) -> None:
             nonlocal offset
@@ -212,6 +213,7 @@ class FrameTransformsMessage:
 
         for frame in self.frames:
             pad(4)
+            self._stamp_offsets.append(len(ENCAPSULATION) + offset)
             fmt.append("iI")
             offset += 8
             constants = []
@@ -227,6 +229,16 @@ class FrameTransformsMessage:
             offset += 56
             self.strings.append(tuple(constants))
         self.struct = struct.Struct("".join(fmt))
+
+    def variable_fields(self) -> np.dtype:
+        """What changes from message to message, as a dtype over the whole message: each frame's
+        stamp (`sec{n}`, `nsec{n}`) and pose (`pose{n}`: x, y, z, qx, qy, qz, qw)."""
+        names, formats, offsets = [], [], []
+        for n, (stamp, pose) in enumerate(zip(self._stamp_offsets, self._pose_offsets)):
+            names += [f"sec{n}", f"nsec{n}", f"pose{n}"]
+            formats += ["<i4", "<u4", ("<f8", (7,))]
+            offsets += [stamp, stamp + 4, pose]
+        return np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": self.struct.size})
 
     def decode(self, payloads: list[bytes]) -> np.ndarray:
         """Poses of all messages: shape (messages, frames, 7)."""
@@ -271,3 +283,29 @@ class TransformPacker:
         values += self._xpos.tolist()
         values += self._xquat.tolist()
         return self._pack(*self._header, *self._gather(values))
+
+
+class TransformBatchPacker:
+    """The `FrameTransformsMessage`s of many cycles at once from their stamps and MjData poses
+    (the same bytes as `TransformPacker` gives cycle by cycle): a template with the constant
+    strings, then the stamps and poses written in as columns."""
+
+    def __init__(self, message: FrameTransformsMessage, bodies: list[int]):
+        constants = [c for frame in message.strings for c in frame]
+        values = [v for n in range(len(bodies)) for v in (0, 0, *constants[4 * n: 4 * n + 4], *(0.0,) * 7)]
+        self._template = np.frombuffer(message.struct.pack(ENCAPSULATION, len(bodies), *values), np.uint8)
+        self._fields = message.variable_fields()
+        self._bodies = list(bodies)
+
+    def __call__(self, stamps_ns: np.ndarray, xpos: np.ndarray, xquat: np.ndarray) -> np.ndarray:
+        """(messages, size) bytes for stamps [ns] and `MjData.xpos/xquat` rows (messages, nbody, 3|4)."""
+        raw = np.tile(self._template, (len(stamps_ns), 1))
+        messages = raw.view(self._fields)[:, 0]
+        sec, nsec = np.divmod(stamps_ns, 1_000_000_000)
+        for n, body in enumerate(self._bodies):
+            messages[f"sec{n}"] = sec
+            messages[f"nsec{n}"] = nsec
+            pose = messages[f"pose{n}"]
+            pose[:, :3] = xpos[:, body]
+            pose[:, 3:] = xquat[:, body][:, [1, 2, 3, 0]]
+        return raw

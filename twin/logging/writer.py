@@ -39,6 +39,7 @@ from twin.logging.channels import (
     TOPIC_OUTPUT,
     TOPIC_SCENE,
     TOPIC_TF,
+    BatchEncoder,
     CycleEncoder,
     log_time,
     time_json,
@@ -49,12 +50,13 @@ from twin.logging.scene import (
     FRAME_TRANSFORMS_DEFINITION,
     FRAME_TRANSFORMS_SCHEMA_NAME,
     FrameTransformsMessage,
+    TransformBatchPacker,
     TransformPacker,
     body_name,
     frame_bodies,
     scene_update,
 )
-from twin.sim.recording import CycleRecord, RunInfo
+from twin.sim.recording import CycleBatch, CycleRecord, RunInfo
 
 ENCODINGS = ("cdr", "json")  # of the per-cycle channels: compact, fast CDR (the default), or JSON text
 DEFAULT_ENCODING = "cdr"
@@ -126,13 +128,16 @@ class _Session:
 
 class McapRecorder:
     """Records a run to `path` (MCAP); with `live`, also serves it on ws://127.0.0.1:`port`.
-    `encoding` ("json" or "cdr") is that of the per-cycle channels."""
+    `encoding` ("json" or "cdr") is that of the per-cycle channels. With CDR it is a
+    `BatchRecorder`: the twin hands it `CycleBatch`es, which it encodes with numpy and logs channel
+    by channel (the live view then gets the cycles batch by batch); `cycle` logs one record."""
 
     def __init__(self, path: str | os.PathLike, live: bool = False, port: int = 8765, encoding: str = DEFAULT_ENCODING):
         """Raises `LogError` when `path` cannot be written (before anything runs)."""
         if encoding not in ENCODINGS:
             raise LogError(f"per-cycle encoding {encoding!r} is not one of {', '.join(ENCODINGS)}")
         self.encoding = encoding
+        self.batched = encoding == "cdr"  # takes `cycles` (twin.sim.recording.BatchRecorder)
         self.path = Path(path)
         if self.path.is_dir() or not self.path.parent.is_dir() or not os.access(self.path.parent, os.W_OK):
             raise LogError(f"{self.path}: cannot write a log there (not a writable file path in an existing directory)")
@@ -214,8 +219,11 @@ class McapRecorder:
             self._output = cdr_channel(TOPIC_OUTPUT, encoder.output.name, encoder.output.definition, otg_metadata)
             self._axes = cdr_channel(TOPIC_AXES, encoder.axes.name, encoder.axes.definition, axis_metadata)
             self._tf = cdr_channel(TOPIC_TF, FRAME_TRANSFORMS_SCHEMA_NAME, FRAME_TRANSFORMS_DEFINITION, tf_metadata)
-            pack_transforms = TransformPacker(FrameTransformsMessage(frames), frame_ids, model.nbody)
+            transforms = FrameTransformsMessage(frames)
+            pack_transforms = TransformPacker(transforms, frame_ids, model.nbody)
             self._encode_transforms = lambda stamp, cycle, data: pack_transforms(stamp, data)
+            self._batch_encoder = BatchEncoder(encoder)
+            self._batch_transforms = TransformBatchPacker(transforms, frame_ids)
         else:
             encoder = self._encoder = json_cycle.JsonCycleEncoder(info.dofs, len(info.axis_names), frames, frame_ids, model.nbody)
 
@@ -258,6 +266,32 @@ class McapRecorder:
             raise KeyboardInterrupt
         if session.server is not None:
             session.server.broadcast_time(stamp)
+
+    def cycles(self, batch: CycleBatch) -> None:
+        """The batch's cycles not logged yet, channel by channel; a Ctrl-C meanwhile is held until
+        all of them are on every channel."""
+        session = self._session
+        batch = batch.since(session.cycles)
+        n = len(batch.rows)
+        if not n:
+            return
+        session.busy = True
+        try:
+            stamps, messages = self._batch_encoder.encode(batch)
+            messages.append(self._batch_transforms(stamps, batch.xpos, batch.xquat))
+            times = stamps.tolist()
+            for channel, raw in zip((self._input, self._output, self._axes, self._tf), messages):
+                log, size, blob = channel.log, raw.shape[1], raw.tobytes()
+                for offset, stamp in zip(range(0, n * size, size), times):
+                    log(blob[offset: offset + size], stamp)
+            session.cycles += n
+        finally:
+            session.busy = False
+        if session.interrupted:
+            session.interrupted = False
+            raise KeyboardInterrupt
+        if session.server is not None:
+            session.server.broadcast_time(times[-1])
 
     def event(self, time: float, level: str, message: str) -> None:
         if level not in LOG_LEVELS:

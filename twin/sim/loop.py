@@ -179,8 +179,16 @@ class Twin:
         try:
             return self._loop(diagram, rows)
         finally:
-            for r in recorders:
-                r.close()
+            try:
+                for feed in self._feeds(diagram):
+                    feed.flush()  # every completed cycle, also after an error or Ctrl-C
+            finally:
+                for r in recorders:
+                    r.close()
+
+    @staticmethod
+    def _feeds(diagram: Diagram) -> list[RecordFeed]:
+        return [x for x in diagram.phases["observe"] if isinstance(x, RecordFeed)]
 
     def _loop(self, diagram: Diagram, rows: ResultRows) -> RunResult:
         s = self.scenario
@@ -209,7 +217,7 @@ class Twin:
         effort = np.array(c["effort"], dtype=float).reshape(cycles, n_drives)
         actual = np.array(c["motor_position"], dtype=float).reshape(cycles, n_drives)
         compute = np.array(c["compute_time"], dtype=float)
-        recording = sum(getattr(x, "wall_time", 0.0) for x in diagram.phases["observe"] if isinstance(x, RecordFeed))
+        recording = sum(feed.wall_time for feed in self._feeds(diagram))
         return RunResult(
             scenario=s.name,
             backend=self.otg.name,

@@ -8,12 +8,13 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import mujoco
+import numpy as np
 
 from twin.otg.contract import OtgBackend, OtgView, static_input_fields, trajectory_duration
 from twin.plant.machine.signals import MachineProbe
 from twin.sim.physics import PhysicsTask
 from twin.sim.plc import PlcProgramSeat
-from twin.sim.recording import AxisSample, CycleRecord, Recorder
+from twin.sim.recording import BATCH_CYCLES, AxisSample, CycleBatch, CycleLayout, CycleRecord, Recorder, takes_batches
 from twin.sim.system import System
 
 
@@ -48,15 +49,19 @@ class ResultRows(System):
 
 
 class RecordFeed(System):
-    """Builds each cycle's `CycleRecord` (the OTG call exactly as made, the drives afterwards) and
-    hands it to the recorders."""
+    """Hands each cycle to the recorders: one `CycleRecord` (the OTG call exactly as made, the
+    drives afterwards) per cycle to a `Recorder`; to a `BatchRecorder` the same values packed into
+    a preallocated `CycleBatch`, handed over when it is full and by `flush` (before the recorders
+    close)."""
 
     name = "recorders"
 
     def __init__(self, recorders: Sequence[Recorder], plc: PlcProgramSeat, plant: PhysicsTask, otg: OtgView,
-                 drive_axis: list[int], cycle_time: float, data: mujoco.MjData):
+                 drive_axis: list[int], cycle_time: float, data: mujoco.MjData, batch_cycles: int = BATCH_CYCLES):
         super().__init__()
-        self.recorders, self.otg, self.drive_axis, self.cycle_time, self.data = recorders, otg, drive_axis, cycle_time, data
+        self.recorders = [r for r in recorders if not takes_batches(r)]
+        self.batch_recorders = [r for r in recorders if takes_batches(r)]
+        self.otg, self.drive_axis, self.cycle_time, self.data = otg, drive_axis, cycle_time, data
         self.plc = plc
         for port, signal in (("setpoint", plc.setpoint), ("otg_state", plc.otg_state),
                              ("command_changed", plc.command_changed), ("result", plc.result),
@@ -68,15 +73,35 @@ class RecordFeed(System):
         self.plant = plant
         self.static_input: dict = {}
         self.revision = 0  # counts the static-input snapshots (CycleRecord.input_revision)
+        self.inputs: dict[int, dict] = {}  # revision → its static input (CycleBatch.inputs)
         self.cycle = 0
         self.wall_time = 0.0
+        self.layout = CycleLayout(len(plc.setpoint.value[0]), drive_axis, cycle_time, data.xpos.shape[0])
+        self.batch_cycles = batch_cycles
+        self._buffer = bytearray(self.layout.struct.size * batch_cycles if self.batch_recorders else 0)
+        self._rows = np.frombuffer(self._buffer, self.layout.dtype)
+        self._xpos = np.empty((len(self._rows), *data.xpos.shape))
+        self._xquat = np.empty((len(self._rows), *data.xquat.shape))
+        self._filled = 0  # rows of the batch in progress
+        self._start = 0  # cycle index of its first row
+        if not self.recorders:
+            self._record = lambda: None  # type: ignore[method-assign]
+        if not self.batch_recorders:
+            self._capture = lambda: None  # type: ignore[method-assign]
 
     def update(self, t: float) -> None:
         start = wallclock.perf_counter()
-        plc, plant = self.plc, self.plant
-        if plc.command_changed.value:
+        if self.plc.command_changed.value:
             self.static_input = static_input_fields(self.otg.input)
             self.revision += 1
+            self.inputs[self.revision] = self.static_input
+        self._record()
+        self._capture()
+        self.cycle += 1
+        self.wall_time += wallclock.perf_counter() - start
+
+    def _record(self) -> None:
+        plc, plant = self.plc, self.plant
         otg_input = self.static_input.copy()  # the current state as the OTG saw it
         otg_input["current_position"], otg_input["current_velocity"], otg_input["current_acceleration"] = \
             plc.otg_state.value
@@ -90,7 +115,6 @@ class RecordFeed(System):
         ])
         out = self.otg.output
         k = self.cycle
-        self.cycle = k + 1
         result = plc.result.value
         record = new(CycleRecord, (
             k,  # index
@@ -108,7 +132,35 @@ class RecordFeed(System):
         data = self.data
         for r in self.recorders:
             r.cycle(record, data)
-        self.wall_time += wallclock.perf_counter() - start
+
+    def _capture(self) -> None:
+        """The cycle's row of the batch (one `pack_into`, so a cycle is in the batch whole or not at
+        all), the body poses; a full batch goes to the batch recorders."""
+        plc, plant, out = self.plc, self.plant, self.otg.output
+        i = self._filled
+        current, (p, v, a, j) = plc.otg_state.value, plc.setpoint.value
+        self.layout.struct.pack_into(
+            self._buffer, i * self.layout.struct.size, *current[0], *current[1], *current[2], *p, *v, *a, *j,
+            out.time, trajectory_duration(out), plc.compute_time.value, *plant.encoder_position.value,
+            *plant.encoder_velocity.value, *plant.motor_position.value, *plant.effort.value, plc.result.value,
+            plc.status.value, self.revision, out.new_calculation, plc.recalculated.value)
+        self._xpos[i] = self.data.xpos
+        self._xquat[i] = self.data.xquat
+        self._filled = i + 1
+        if i + 1 == self.batch_cycles:
+            self.flush()
+
+    def flush(self) -> None:
+        """Hand the captured cycles to the batch recorders (again, after an interrupt: they take
+        each cycle once)."""
+        n = self._filled
+        if not n:
+            return
+        batch = CycleBatch(self.layout, self._start, self._rows[:n], self._xpos[:n], self._xquat[:n], self.inputs)
+        for r in self.batch_recorders:
+            r.cycles(batch)  # type: ignore[attr-defined]
+        self._start += n
+        self._filled = 0
 
 
 class MachineSampler(System):

@@ -1,15 +1,22 @@
 """What the twin's cycle loop hands to a recorder (MCAP logger, JSON summary, tests).
 
 The loop calls `start` once, then `cycle` once per PLC cycle, `event` whenever something worth a
-log line happens, and `close` exactly once (also after an exception or Ctrl-C).
+log line happens, and `close` exactly once (also after an exception or Ctrl-C). A `BatchRecorder`
+gets the cycles as `CycleBatch`es instead — the same values, captured into preallocated numpy
+arrays on the loop and handed over every `BATCH_CYCLES` cycles and once more before `close`.
 """
 
 from __future__ import annotations
 
+import struct
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple, Protocol
 
 import mujoco
+import numpy as np
+
+BATCH_CYCLES = 256  # cycles per `CycleBatch` (the live view and a hard crash see the log per batch)
 
 
 @dataclass(frozen=True)
@@ -74,3 +81,65 @@ class Recorder(Protocol):
 
     def close(self) -> None:
         """Finalize; must be safe to call after a failed or interrupted run."""
+
+
+class CycleLayout:
+    """The row of one cycle in a `CycleBatch` for `dofs` axes and the drives of `drive_axis` (the
+    axis of each drive): a numpy structured `dtype` and the `struct` that packs Python values
+    into it (the same bytes: little endian, no padding)."""
+
+    def __init__(self, dofs: int, drive_axis: list[int], cycle_time: float, nbody: int):
+        drives = len(drive_axis)
+        self.dofs, self.drive_axis, self.cycle_time, self.nbody = dofs, list(drive_axis), cycle_time, nbody
+        self.dtype = np.dtype([
+            ("current", "<f8", (3, dofs)),  # p [m], v [m/s], a [m/s²] the OTG planned from (otg_input current_*)
+            ("setpoint", "<f8", (4, dofs)),  # its new p, v, a, j (otg_output new_*)
+            ("output_time", "<f8"),  # otg_output time [s]
+            ("trajectory_duration", "<f8"),  # [s]
+            ("compute_time", "<f8"),  # otg_compute_time [s]
+            ("encoder_position", "<f8", (drives,)),  # [m]
+            ("encoder_velocity", "<f8", (drives,)),  # [m/s]
+            ("motor_position", "<f8", (drives,)),  # [m]
+            ("effort", "<f8", (drives,)),  # [N]
+            ("result", "<i4"),
+            ("status", "<i4"),
+            ("input_revision", "<i4"),
+            ("new_calculation", "?"),
+            ("recalculated", "?"),
+        ])
+        self.struct = struct.Struct(f"<{7 * dofs + 3 + 4 * drives}d3i2?")
+        assert self.struct.size == self.dtype.itemsize
+
+
+class CycleBatch(NamedTuple):
+    """Consecutive PLC cycles from index `start` on: what their `CycleRecord`s hold, as arrays.
+    Row i is cycle `start + i` at simulated time (start + i + 1) · cycle_time; the recorder reads
+    the arrays during `cycles` only (the loop reuses them)."""
+
+    layout: CycleLayout
+    start: int
+    rows: np.ndarray  # layout.dtype, one per cycle
+    xpos: np.ndarray  # (cycles, nbody, 3) MjData.xpos at each cycle's end [m]
+    xquat: np.ndarray  # (cycles, nbody, 4) MjData.xquat (w, x, y, z) at each cycle's end
+    inputs: Mapping[int, dict[str, Any]]  # input_revision → the OTG input's other fields (static_input_fields)
+
+    def since(self, index: int) -> CycleBatch:
+        """The cycles from `index` on."""
+        skip = min(max(index - self.start, 0), len(self.rows))
+        return self._replace(start=self.start + skip, rows=self.rows[skip:], xpos=self.xpos[skip:],
+                             xquat=self.xquat[skip:])
+
+
+class BatchRecorder(Recorder, Protocol):
+    """A recorder that takes batches of cycles (`cycles`) where `batched` is True, and one
+    `CycleRecord` per cycle (`cycle`) otherwise."""
+
+    batched: bool
+
+    def cycles(self, batch: CycleBatch) -> None:
+        """The batch's cycles. After an interrupt the loop may hand over again cycles the recorder
+        already has: it takes each cycle index once."""
+
+
+def takes_batches(recorder: Recorder) -> bool:
+    return bool(getattr(recorder, "batched", False))
