@@ -103,6 +103,7 @@ class Interpolator:
         self.n = n
         self.previous: list[float] = [0.0] * (3 * dofs)
         self.current: list[float] = [0.0] * (3 * dofs)
+        self._state = np.zeros(6 * dofs)  # `state()`, filled in place
 
     def reset(self, p: list[float], v: list[float], a: list[float]) -> None:
         """Axis states at rest before the first cycle."""
@@ -113,7 +114,10 @@ class Interpolator:
         self.previous, self.current = self.current, [*p, *v, *a]
 
     def state(self) -> np.ndarray:
-        return np.array(self.previous + self.current)
+        """[previous p, v, a, current p, v, a] of the axes; one array, refilled by each call."""
+        state = self._state
+        state[:] = self.previous + self.current
+        return state
 
     def table(self) -> np.ndarray:
         return self.basis.dot(self.state()).reshape(self.steps, 3 * self.n)  # dot: less call overhead than @
@@ -147,14 +151,16 @@ class NativeDrives:
         steps, n3 = interpolator.steps, 3 * interpolator.n
         per_step = interpolator.basis.reshape(steps, n3, -1)
         self.cycle_matrix = np.concatenate([self.gain @ b for b in per_step])
-        self.rows = (steps, n3)
+        self._controls = np.empty(steps * n3)  # `controls()`, computed in place
+        self._rows = list(self._controls.reshape(steps, n3))  # views of its rows
 
     def bind(self, model, data, actuator_ids: list[int]) -> None:
         """The model and data whose force ranges follow the torque–speed curves."""
         self.bound = (model.actuator_forcerange, data.actuator_velocity, actuator_ids)
 
-    def controls(self, interpolator: Interpolator) -> np.ndarray:
-        """(N, 3n) control rows in `ctrl_index` order for the interpolator's current cycle."""
+    def controls(self, interpolator: Interpolator) -> list[np.ndarray]:
+        """The N control rows (3n each, in `ctrl_index` order) for the interpolator's current
+        cycle: views of one array that the next call overwrites."""
         if self.curves:
             assert self.bound is not None, "bind() the model before the first cycle"
             forcerange, velocity, ids = self.bound
@@ -162,7 +168,8 @@ class NativeDrives:
                 limit = motor.force_limit(float(velocity[ids[k]])) * self.share[k]
                 forcerange[ids[k]] = (-limit, limit)
         assert self.cycle_matrix is not None, "attach() the interpolator before the first cycle"
-        return self.cycle_matrix.dot(interpolator.state()).reshape(self.rows)  # dot: less call overhead than @
+        np.dot(self.cycle_matrix, interpolator.state(), self._controls)
+        return self._rows
 
 
 class PythonDrives:

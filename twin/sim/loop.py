@@ -209,14 +209,11 @@ class Twin:
 
     def _result(self, rows: ResultRows, wall: float, diagram: Diagram) -> RunResult:
         s, events = self.scenario, self.events
-        c = rows.columns()
+        table = rows.table()
+        c = {name: np.ascontiguousarray(table[name]) for name in rows.PORTS}
         cycles = len(c["result"])
         axes = list(s.axes.values())
-        n_drives = len(self.drive_axis)
-        sp = np.array(c["setpoint"], dtype=float).reshape(cycles, 4, len(axes))
-        effort = np.array(c["effort"], dtype=float).reshape(cycles, n_drives)
-        actual = np.array(c["motor_position"], dtype=float).reshape(cycles, n_drives)
-        compute = np.array(c["compute_time"], dtype=float)
+        sp, effort, actual, compute = c["setpoint"], c["effort"], c["motor_position"], c["compute_time"]
         recording = sum(feed.wall_time for feed in self._feeds(diagram))
         return RunResult(
             scenario=s.name,
@@ -237,13 +234,13 @@ class Twin:
             soft_limits=[a.soft_limits for a in axes],
             time=(np.arange(cycles) + 1) * s.cycle_time,
             setpoint=sp,
-            measured=np.array(c["encoder_position"], dtype=float).reshape(cycles, n_drives),
+            measured=c["encoder_position"],
             actual=actual,
-            tool=np.array(c["tool_position"], dtype=float).reshape(cycles, n_drives),
+            tool=c["tool_position"],
             following_error=sp[:, 0, :][:, self.drive_axis] - actual,
             effort=effort,
-            result=np.array(c["result"], dtype=int),
-            recalculated=np.array(c["recalculated"], dtype=bool),
+            result=c["result"],
+            recalculated=c["recalculated"],
             otg_time=compute,
             sequence_complete=self.plc.done and not any(lvl == "error" for _, lvl, _ in events),
             events=events,

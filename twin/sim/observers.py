@@ -3,6 +3,7 @@ loop uses — the rows of the `RunResult`, the records for `Recorder`s (MCAP), t
 
 from __future__ import annotations
 
+import struct
 import time as wallclock
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -20,32 +21,52 @@ from twin.sim.system import System
 
 class ResultRows(System):
     """Collects one row per cycle of setpoints, encoder readings, motor and tool positions, efforts,
-    OTG results and compute times."""
+    OTG results and compute times: packed into preallocated chunks of a numpy structured array
+    (`table()`), so a run keeps no Python objects per cycle for the garbage collector to walk."""
 
     name = "rows"
-    PORTS = ("setpoint", "encoder_position", "motor_position", "tool_position", "effort", "result",
-             "recalculated", "compute_time")
+    PORTS = ("setpoint", "encoder_position", "motor_position", "tool_position", "effort", "compute_time",
+             "result", "recalculated")
+    CHUNK = 4096  # rows per preallocated chunk
 
     def __init__(self, plc: PlcProgramSeat, plant: PhysicsTask):
         super().__init__()
         for port, signal in zip(self.PORTS, (plc.setpoint, plant.encoder_position, plant.motor_position,
-                                             plant.tool_position, plant.effort, plc.result, plc.recalculated,
-                                             plc.compute_time)):
+                                             plant.tool_position, plant.effort, plc.compute_time, plc.result,
+                                             plc.recalculated)):
             self.input(port, signal)
-        self.rows: list[tuple] = []
-        self.update = self._row_appender()  # type: ignore[method-assign, assignment]
+        dofs, drives = len(plc.setpoint.value[0]), len(plant.encoder_position.value)
+        self.dtype = np.dtype([("setpoint", "<f8", (4, dofs)), ("encoder_position", "<f8", (drives,)),
+                               ("motor_position", "<f8", (drives,)), ("tool_position", "<f8", (drives,)),
+                               ("effort", "<f8", (drives,)), ("compute_time", "<f8"), ("result", "<i8"),
+                               ("recalculated", "?")])
+        self._pack = struct.Struct(f"<{4 * dofs + 4 * drives + 1}dq?").pack_into
+        self._size = self.dtype.itemsize
+        self._chunks: list[bytearray] = []
+        self._filled = self.CHUNK  # rows in the last chunk
+        self.update = self._row_packer()  # type: ignore[method-assign, assignment]
 
-    def _row_appender(self) -> Callable[[float], None]:
-        """`update`: one tuple of the inputs' values appended per cycle (built as one expression)."""
+    def _row_packer(self) -> Callable[[float], None]:
+        """`update`: the inputs' values packed as one row (built as one expression)."""
         signals = [self.inputs[port] for port in self.PORTS]
-        namespace: dict[str, Any] = {f"s{i}": s for i, s in enumerate(signals)} | {"append": self.rows.append}
-        values = ", ".join(f"s{i}.value" for i in range(len(signals)))
-        exec(f"def update(t):\n    append(({values}))\n", namespace)
+        namespace: dict[str, Any] = {f"s{i}": s for i, s in enumerate(signals)} | {"pack": self._pack, "rows": self}
+        values = ", ".join(f"*s{i}.value" for i in range(1, 5))
+        exec("def update(t):\n"
+             "    i = rows._filled\n"
+             "    if i == rows.CHUNK:\n"
+             "        rows._chunks.append(bytearray(rows.CHUNK * rows._size))\n"
+             "        i = 0\n"
+             "    p, v, a, j = s0.value\n"
+             f"    pack(rows._chunks[-1], i * rows._size, *p, *v, *a, *j, {values}, s5.value, s6.value, s7.value)\n"
+             "    rows._filled = i + 1\n", namespace)
         return namespace["update"]
 
-    def columns(self) -> dict[str, list]:
-        columns = list(zip(*self.rows)) if self.rows else [()] * len(self.PORTS)
-        return {port: list(column) for port, column in zip(self.PORTS, columns)}
+    def table(self) -> np.ndarray:
+        """Every row so far, one per cycle (`dtype`)."""
+        if not self._chunks:
+            return np.zeros(0, self.dtype)
+        full = b"".join(self._chunks[:-1]) + bytes(self._chunks[-1][: self._filled * self._size])
+        return np.frombuffer(full, self.dtype)
 
 
 class RecordFeed(System):

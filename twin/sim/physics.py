@@ -71,7 +71,7 @@ class PhysicsTask(System):
         if self.profile:
             self._steps_profiled()
         elif isinstance(drives, NativeDrives):
-            rows = drives.controls(self.interpolator).tolist()  # lists write into ctrl faster than rows
+            rows = drives.controls(self.interpolator)
             if self.late_steps is not None:
                 rows = _arrived_late(rows, self.late_steps.value)
             if encoders.delayed:
@@ -110,7 +110,7 @@ class PhysicsTask(System):
         perf = time.perf_counter
         native = isinstance(drives, NativeDrives)
         rows = (drives.controls(self.interpolator) if isinstance(drives, NativeDrives)
-                else self.interpolator.table()).tolist()
+                else self.interpolator.table().tolist())
         if self.late_steps is not None:
             rows = _arrived_late(rows, self.late_steps.value)
         spent = 0.0
