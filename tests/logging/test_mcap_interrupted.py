@@ -124,9 +124,13 @@ def test_a_killed_process_leaves_a_readable_part_file(tmp_path):
 
 @pytest.mark.parametrize("encoding", ["json", "cdr"])
 def test_ctrl_c_on_ruckig_twin_run_leaves_a_finalized_log(tmp_path, encoding):
-    """SIGINT to the real command while it logs a shipped scenario: exit 130, a finalized log."""
+    """SIGINT to the real command while it logs a shipped scenario: exit 130, a finalized log. A hold
+    of 60 s keeps the run going past the signal (its moves alone are over in a tenth of a second)."""
     path = tmp_path / "run.mcap"
-    scenario = Path(__file__).parents[2] / "scenarios" / "dual_racking.yaml"
+    root = Path(__file__).parents[2]
+    scenario = tmp_path / "dual_racking_held.yaml"
+    text = (root / "scenarios" / "dual_racking.yaml").read_text().replace("../models", str(root / "models"))
+    scenario.write_text(text + "hold: 60.0\n")
     process = subprocess.Popen(
         [sys.executable, "-m", "twin.cli", "run", str(scenario), "--otg", "ruckig", "--mcap", str(path), "--quiet",
          "--mcap-encoding", encoding],
@@ -138,6 +142,7 @@ def test_ctrl_c_on_ruckig_twin_run_leaves_a_finalized_log(tmp_path, encoding):
             if part_path(path).exists() or process.poll() is not None:
                 break
             time.sleep(0.1)
+        time.sleep(0.2)  # into the cycles (past the first batch)
         process.send_signal(signal.SIGINT)
         _, stderr = process.communicate(timeout=120)
     finally:
@@ -147,6 +152,7 @@ def test_ctrl_c_on_ruckig_twin_run_leaves_a_finalized_log(tmp_path, encoding):
     assert validate(path) == [] and not part_path(path).exists()
     run = read_run(path)
     assert run.complete and int(run.closed["cycles"]) == run.cycles and run.encoding == encoding
+    assert run.cycles > 0 and [run.counts[t] for t in PER_CYCLE_TOPICS] == [run.cycles] * 4
 
 
 def test_ctrl_c_between_the_log_calls_of_a_cycle_waits_for_the_cycle(tmp_path, ctrl_c_reaches_python):

@@ -51,6 +51,6 @@ class Encoders:
         """(positions, velocities) as Python lists: the PLC cycle's read and the Python drive loop's
         per-step read (plain floats are faster than numpy for a few drives)."""
         raw = self._delayed().tolist() if self.delayed else self._pick(self._sensordata.tolist())
-        n = self._n
-        positions = [math.floor(x / r + 0.5) * r for x, r in zip(raw[:n], self._resolution_list)]
+        n, floor = self._n, math.floor
+        positions = [floor(x / r + 0.5) * r for x, r in zip(raw[:n], self._resolution_list)]
         return positions, list(raw[n:])

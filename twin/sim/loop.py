@@ -203,6 +203,8 @@ class Twin:
                 break
         else:
             k = max_cycles
+        for feed in self._feeds(diagram):
+            feed.flush()  # the last batch's logging is the loop's work too (in `wall`)
         wall = perf() - wall_start
         self.plc.finish(k)
         return self._result(rows, wall, diagram)

@@ -103,6 +103,8 @@ class RecordFeed(System):
         self._rows = np.frombuffer(self._buffer, self.layout.dtype)
         self._xpos = np.empty((len(self._rows), *data.xpos.shape))
         self._xquat = np.empty((len(self._rows), *data.xquat.shape))
+        self._pack, self._row_size = self.layout.struct.pack_into, self.layout.struct.size
+        self._poses = (data.xpos, data.xquat)  # views into MjData, fetched once
         self._filled = 0  # rows of the batch in progress
         self._start = 0  # cycle index of its first row
         if not self.recorders:
@@ -160,20 +162,26 @@ class RecordFeed(System):
         plc, plant, out = self.plc, self.plant, self.otg.output
         i = self._filled
         current, (p, v, a, j) = plc.otg_state.value, plc.setpoint.value
-        self.layout.struct.pack_into(
-            self._buffer, i * self.layout.struct.size, *current[0], *current[1], *current[2], *p, *v, *a, *j,
-            out.time, trajectory_duration(out), plc.compute_time.value, *plant.encoder_position.value,
-            *plant.encoder_velocity.value, *plant.motor_position.value, *plant.effort.value, plc.result.value,
-            plc.status.value, self.revision, out.new_calculation, plc.recalculated.value)
-        self._xpos[i] = self.data.xpos
-        self._xquat[i] = self.data.xquat
+        self._pack(self._buffer, i * self._row_size, *current[0], *current[1], *current[2], *p, *v, *a, *j,
+                   out.time, trajectory_duration(out), plc.compute_time.value, *plant.encoder_position.value,
+                   *plant.encoder_velocity.value, *plant.motor_position.value, *plant.effort.value,
+                   plc.result.value, plc.status.value, self.revision, out.new_calculation, plc.recalculated.value)
+        self._xpos[i] = self._poses[0]
+        self._xquat[i] = self._poses[1]
         self._filled = i + 1
         if i + 1 == self.batch_cycles:
-            self.flush()
+            self._hand_over()
 
     def flush(self) -> None:
-        """Hand the captured cycles to the batch recorders (again, after an interrupt: they take
-        each cycle once)."""
+        """Hand the cycles captured so far to the batch recorders (again, after an interrupt:
+        they take each cycle once); its time counts in `wall_time`."""
+        start = wallclock.perf_counter()
+        try:
+            self._hand_over()
+        finally:
+            self.wall_time += wallclock.perf_counter() - start
+
+    def _hand_over(self) -> None:
         n = self._filled
         if not n:
             return

@@ -43,6 +43,7 @@ class PhysicsTask(System):
         if isinstance(drives, NativeDrives):
             drives.attach(interpolator)
         self.ctrl_index = _as_slice(drives.ctrl_index)
+        self._ctrl, self._sensordata = data.ctrl, data.sensordata  # views into MjData, fetched once
         self.profile = False  # when True, `physics_time` accumulates the wall time inside mj_step1/2
         self.physics_time = 0.0
         self.wall_time = 0.0  # wall time of the updates [s]
@@ -65,12 +66,13 @@ class PhysicsTask(System):
         p, v, a, _ = self.setpoint.value
         self.interpolator.next_cycle(p, v, a)
         m, d = self.model, self.data
-        ctrl, sensordata = d.ctrl, d.sensordata
+        ctrl, sensordata = self._ctrl, self._sensordata
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         index, encoders, drives = self.ctrl_index, self.encoders, self.drives
         if self.profile:
             self._steps_profiled()
-        elif isinstance(drives, NativeDrives):
+        elif self.native:
+            assert isinstance(drives, NativeDrives)
             rows = drives.controls(self.interpolator)
             if self.late_steps is not None:
                 rows = _arrived_late(rows, self.late_steps.value)
