@@ -1,0 +1,116 @@
+"""The twin hands a CDR `McapRecorder` its cycles in batches (`CycleBatch`): the log holds the very
+messages the recorder writes from one `CycleRecord` per cycle, and an interrupt at any point leaves
+a finalized log with every cycle the loop captured, on every channel."""
+
+from __future__ import annotations
+
+import signal
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+
+from twin.logging import McapRecorder, read_run
+from twin.logging.channels import PER_CYCLE_TOPICS
+from twin.logging.validate import validate
+from twin.scenario import load_scenario
+from twin.sim.loop import build_twin
+from twin.sim.recording import BATCH_CYCLES
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+# four drives on three axes; gravity and dwells; a machine description (belt, motor limits); an
+# encoder fault; drive latency; the user's SCL program in the PLC seat
+CASES = [("dual_racking", "ruckig"), ("xyz_pick_place", "scl"), ("belt_pick_place", "ruckig"),
+         ("xyz_fault_encoder", "ruckig"), ("xyz_drive_latency", "ruckig"), ("stage_point_to_point_scl_program", "scl")]
+
+
+def _messages(path: Path) -> dict[str, list[tuple[int, bytes]]]:
+    """(log time, payload) of every message, per topic, in file order."""
+    out: dict[str, list[tuple[int, bytes]]] = {}
+    with open(path, "rb") as stream:
+        for _, channel, message in make_reader(stream).iter_messages(log_time_order=False):
+            out.setdefault(channel.topic, []).append((message.log_time, bytes(message.data)))
+    return out
+
+
+def _twin(name: str, backend: str = "ruckig"):
+    return build_twin(load_scenario(SCENARIOS / f"{name}.yaml"), backend)
+
+
+@pytest.mark.parametrize("name, backend", CASES, ids=[f"{n}-{b}" for n, b in CASES])
+def test_batched_log_has_the_same_messages_as_the_per_record_log(tmp_path, name, backend):
+    batched, per_record = McapRecorder(tmp_path / "batched.mcap"), McapRecorder(tmp_path / "records.mcap")
+    per_record.batched = False  # takes one CycleRecord per cycle, as from any other producer
+    assert batched.batched
+    result = _twin(name, backend).run([batched, per_record])  # the same run, the same compute times
+    a, b = _messages(tmp_path / "batched.mcap"), _messages(tmp_path / "records.mcap")
+    assert result.cycles > BATCH_CYCLES and sorted(a) == sorted(b)
+    for topic in PER_CYCLE_TOPICS:
+        assert len(a[topic]) == result.cycles
+        assert a[topic] == b[topic], topic
+    assert validate(tmp_path / "batched.mcap") == []
+
+
+class _StopAt:
+    """A progress callback that raises KeyboardInterrupt (a Ctrl-C) in cycle `cycle` (a multiple of 100)."""
+
+    def __init__(self, cycle: int):
+        self.cycle = cycle
+
+    def __call__(self, simulated_time: float, done: int, steps: int) -> None:
+        if round(simulated_time * 1000) == self.cycle + 1:
+            raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize("cycle", [100, 800])  # in the first batch; in the fourth
+def test_ctrl_c_mid_batch_logs_every_captured_cycle(tmp_path, cycle):
+    """The progress report runs after the recorder feed: the cycle it interrupts is captured."""
+    path = tmp_path / "run.mcap"
+    with pytest.raises(KeyboardInterrupt):
+        _twin("dual_racking").run([McapRecorder(path)], _StopAt(cycle))
+    run = read_run(path)
+    assert validate(path) == [] and run.complete and run.closed["cycles"] == str(cycle + 1)
+    assert [run.counts[t] for t in PER_CYCLE_TOPICS] == [cycle + 1] * 4
+    assert run.output["cycle"].tolist() == list(range(cycle + 1))
+    full = tmp_path / "full.mcap"
+    _twin("dual_racking").run([McapRecorder(full)])
+    head = {t: m[: cycle + 1] for t, m in _messages(full).items() if t in PER_CYCLE_TOPICS}
+    output = run.output.dtype.fields["otg_compute_time"][1]  # wall clock: differs from run to run
+    for topic, messages in _messages(path).items():
+        if topic in PER_CYCLE_TOPICS:
+            strip = (lambda m: m[:output] + m[output + 8:]) if topic == "/otg/output" else (lambda m: m)
+            assert [(t, strip(m)) for t, m in messages] == [(t, strip(m)) for t, m in head[topic]], topic
+
+
+def test_ctrl_c_during_a_batch_waits_until_the_batch_is_on_every_channel(tmp_path):
+    path = tmp_path / "run.mcap"
+    recorder = McapRecorder(path)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    class _Interrupting:
+        """The /otg/output channel, raising SIGINT at its message `at` (in the second batch)."""
+
+        def __init__(self, channel, at: int):
+            self.channel, self.at, self.count = channel, at, 0
+
+        def log(self, payload, stamp):
+            self.count += 1
+            if self.count == self.at:
+                signal.raise_signal(signal.SIGINT)
+            self.channel.log(payload, stamp)
+
+    start = recorder.start
+
+    def start_and_wrap(*args):
+        start(*args)
+        recorder._output = _Interrupting(recorder._output, BATCH_CYCLES + 7)
+
+    recorder.start = start_and_wrap  # type: ignore[method-assign]
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            _twin("dual_racking").run([recorder])
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    run = read_run(path)
+    assert validate(path) == [] and run.complete and run.closed["cycles"] == str(2 * BATCH_CYCLES)
+    assert [run.counts[t] for t in PER_CYCLE_TOPICS] == [2 * BATCH_CYCLES] * 4
