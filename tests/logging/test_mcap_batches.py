@@ -4,7 +4,9 @@ a finalized log with every cycle the loop captured, on every channel."""
 
 from __future__ import annotations
 
+import json
 import signal
+import struct
 from pathlib import Path
 
 import pytest
@@ -114,3 +116,42 @@ def test_ctrl_c_during_a_batch_waits_until_the_batch_is_on_every_channel(tmp_pat
     run = read_run(path)
     assert validate(path) == [] and run.complete and run.closed["cycles"] == str(2 * BATCH_CYCLES)
     assert [run.counts[t] for t in PER_CYCLE_TOPICS] == [2 * BATCH_CYCLES] * 4
+
+
+def test_live_view_gets_the_batched_cycles(tmp_path):
+    """A client subscribed before the first cycle receives /otg/output batch by batch: messages of
+    the file, in order (best effort: a slow client may miss some, never gets others)."""
+    from test_mcap_live import _Client
+
+    path = tmp_path / "live.mcap"
+    recorder = McapRecorder(path, live=True, port=0)
+    start = recorder.start
+    clients = []
+
+    def start_and_subscribe(*args):
+        start(*args)
+        client = _Client(recorder.server.port)
+        channels: dict[str, int] = {}
+        while "/otg/output" not in channels:
+            opcode, payload = client.receive()
+            message = json.loads(payload) if opcode == 1 else {}
+            if message.get("op") == "advertise":
+                channels.update({c["topic"]: c["id"] for c in message["channels"]})
+        client.send_json({"op": "subscribe", "subscriptions": [{"id": 3, "channelId": channels["/otg/output"]}]})
+        clients.append(client)
+
+    recorder.start = start_and_subscribe  # type: ignore[method-assign]
+    result = _twin("dual_racking").run([recorder])
+    received = []
+    client = clients[0]
+    while len(received) < 300:
+        opcode, data = client.receive()
+        if opcode == 2 and data[0] == 1:
+            subscription, log_time = struct.unpack_from("<IQ", data, 1)
+            received.append((log_time, data[1 + 4 + 8:]))
+    client.sock.close()
+    logged = _messages(path)["/otg/output"]
+    assert len(logged) == result.cycles
+    position = {message: k for k, message in enumerate(logged)}
+    indices = [position[m] for m in received]  # each one is a logged message …
+    assert indices == sorted(indices) and len(set(indices)) == len(indices)  # … in the log's order

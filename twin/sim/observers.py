@@ -94,7 +94,7 @@ class RecordFeed(System):
         self.plant = plant
         self.static_input: dict = {}
         self.revision = 0  # counts the static-input snapshots (CycleRecord.input_revision)
-        self.inputs: dict[int, dict] = {}  # revision → its static input (CycleBatch.inputs)
+        self.static_inputs: dict[int, dict] = {}  # revision → its static input (CycleBatch.inputs)
         self.cycle = 0
         self.wall_time = 0.0
         self.layout = CycleLayout(len(plc.setpoint.value[0]), drive_axis, cycle_time, data.xpos.shape[0])
@@ -103,21 +103,18 @@ class RecordFeed(System):
         self._rows = np.frombuffer(self._buffer, self.layout.dtype)
         self._xpos = np.empty((len(self._rows), *data.xpos.shape))
         self._xquat = np.empty((len(self._rows), *data.xquat.shape))
-        self._pack, self._row_size = self.layout.struct.pack_into, self.layout.struct.size
-        self._poses = (data.xpos, data.xquat)  # views into MjData, fetched once
         self._filled = 0  # rows of the batch in progress
         self._start = 0  # cycle index of its first row
         if not self.recorders:
             self._record = lambda: None  # type: ignore[method-assign]
-        if not self.batch_recorders:
-            self._capture = lambda: None  # type: ignore[method-assign]
+        self._capture = self._capturer() if self.batch_recorders else lambda: None
 
     def update(self, t: float) -> None:
         start = wallclock.perf_counter()
         if self.plc.command_changed.value:
             self.static_input = static_input_fields(self.otg.input)
             self.revision += 1
-            self.inputs[self.revision] = self.static_input
+            self.static_inputs[self.revision] = self.static_input
         self._record()
         self._capture()
         self.cycle += 1
@@ -156,21 +153,32 @@ class RecordFeed(System):
         for r in self.recorders:
             r.cycle(record, data)
 
-    def _capture(self) -> None:
-        """The cycle's row of the batch (one `pack_into`, so a cycle is in the batch whole or not at
-        all), the body poses; a full batch goes to the batch recorders."""
-        plc, plant, out = self.plc, self.plant, self.otg.output
-        i = self._filled
-        current, (p, v, a, j) = plc.otg_state.value, plc.setpoint.value
-        self._pack(self._buffer, i * self._row_size, *current[0], *current[1], *current[2], *p, *v, *a, *j,
-                   out.time, trajectory_duration(out), plc.compute_time.value, *plant.encoder_position.value,
-                   *plant.encoder_velocity.value, *plant.motor_position.value, *plant.effort.value,
-                   plc.result.value, plc.status.value, self.revision, out.new_calculation, plc.recalculated.value)
-        self._xpos[i] = self._poses[0]
-        self._xquat[i] = self._poses[1]
-        self._filled = i + 1
-        if i + 1 == self.batch_cycles:
-            self._hand_over()
+    def _capturer(self) -> Callable[[], None]:
+        """`_capture()`: the cycle's row of the batch (one `pack_into`, so a cycle is in the batch
+        whole or not at all) and the body poses; a full batch goes to the batch recorders. A
+        closure over the signals and buffers (no attribute lookups per cycle)."""
+        plc, plant, otg, feed = self.plc, self.plant, self.otg, self
+        state, setpoint, compute, result, status, recalculated = (
+            plc.otg_state, plc.setpoint, plc.compute_time, plc.result, plc.status, plc.recalculated)
+        position, velocity, motor, effort = (
+            plant.encoder_position, plant.encoder_velocity, plant.motor_position, plant.effort)
+        pack, size, buffer, batch = self.layout.struct.pack_into, self.layout.struct.size, self._buffer, self.batch_cycles
+        xpos, xquat, xpos_rows, xquat_rows = self.data.xpos, self.data.xquat, self._xpos, self._xquat
+        duration = trajectory_duration
+
+        def capture() -> None:
+            i = feed._filled
+            current, (p, v, a, j), out = state.value, setpoint.value, otg.output
+            pack(buffer, i * size, *current[0], *current[1], *current[2], *p, *v, *a, *j, out.time, duration(out),
+                 compute.value, *position.value, *velocity.value, *motor.value, *effort.value, result.value,
+                 status.value, feed.revision, out.new_calculation, recalculated.value)
+            xpos_rows[i] = xpos
+            xquat_rows[i] = xquat
+            feed._filled = i + 1
+            if i + 1 == batch:
+                feed._hand_over()
+
+        return capture
 
     def flush(self) -> None:
         """Hand the cycles captured so far to the batch recorders (again, after an interrupt:
@@ -185,7 +193,7 @@ class RecordFeed(System):
         n = self._filled
         if not n:
             return
-        batch = CycleBatch(self.layout, self._start, self._rows[:n], self._xpos[:n], self._xquat[:n], self.inputs)
+        batch = CycleBatch(self.layout, self._start, self._rows[:n], self._xpos[:n], self._xquat[:n], self.static_inputs)
         for r in self.batch_recorders:
             r.cycles(batch)  # type: ignore[attr-defined]
         self._start += n

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -71,8 +72,7 @@ class PhysicsTask(System):
         index, encoders, drives = self.ctrl_index, self.encoders, self.drives
         if self.profile:
             self._steps_profiled()
-        elif self.native:
-            assert isinstance(drives, NativeDrives)
+        elif isinstance(drives, NativeDrives):
             rows = drives.controls(self.interpolator)
             if self.late_steps is not None:
                 rows = _arrived_late(rows, self.late_steps.value)
@@ -111,8 +111,8 @@ class PhysicsTask(System):
         ctrl, sensordata, encoders, drives = d.ctrl, d.sensordata, self.encoders, self.drives
         perf = time.perf_counter
         native = isinstance(drives, NativeDrives)
-        rows = (drives.controls(self.interpolator) if isinstance(drives, NativeDrives)
-                else self.interpolator.table().tolist())
+        rows: list[Any] = (drives.controls(self.interpolator) if isinstance(drives, NativeDrives)
+                           else self.interpolator.table().tolist())
         if self.late_steps is not None:
             rows = _arrived_late(rows, self.late_steps.value)
         spent = 0.0
