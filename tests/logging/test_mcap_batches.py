@@ -64,7 +64,7 @@ class _StopAt:
             raise KeyboardInterrupt
 
 
-@pytest.mark.parametrize("cycle", [100, 800])  # in the first batch; in the fourth
+@pytest.mark.parametrize("cycle", [100, 1300])  # in the first batch; in the third
 def test_ctrl_c_mid_batch_logs_every_captured_cycle(tmp_path, cycle):
     """The progress report runs after the recorder feed: the cycle it interrupts is captured."""
     path = tmp_path / "run.mcap"

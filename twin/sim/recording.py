@@ -16,7 +16,7 @@ from typing import Any, NamedTuple, Protocol
 import mujoco
 import numpy as np
 
-BATCH_CYCLES = 256  # cycles per `CycleBatch` (the live view and a hard crash see the log per batch)
+BATCH_CYCLES = 512  # cycles per `CycleBatch` (the live view and a hard crash see the log per batch)
 
 
 @dataclass(frozen=True)
