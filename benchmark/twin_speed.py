@@ -7,7 +7,9 @@ earlier revision (`--reference REV`) in the same run, turn about.
 Shares of the run's wall time (measured inside the run): physics = `mj_step1` + `mj_step2`;
 drives = the rest of the plant task (encoders, interpolation, control writes); OTG = the `update`
 calls (with an SCL program in the loop: the program's call, which calls "RuckigOtg"); logging = the
-recorder feed; loop = everything else in the PLC cycle. The "plc" column says what commands the
+recorder feed (with CDR: each cycle's capture and the batches' encoding and log calls, the last
+batch included); loop = everything else in the PLC cycle. RTF is over the cycle loop; "CPU µs"
+also holds the recorder's start (metadata, attachments, scene: ~3 ms) and close. The "plc" column says what commands the
 OTG: the YAML sequence or the SCL program (`plc:`, scl backend only); after the table, the RTF of
 the SCL program against the YAML sequence of the same moves, each backend and log alike. "raw RTF" is plain
 `mj_step` of the same compiled model for the same number of steps in the same process; "ratio" =
