@@ -235,7 +235,7 @@ class BatchEncoder:
 
     def encode(self, batch: CycleBatch) -> tuple[np.ndarray, list[np.ndarray]]:
         """(log times [ns], [input, output, axes] messages as (cycles, size) byte arrays)."""
-        rows, layout = batch.rows, batch.layout
+        rows, results, layout = batch.rows, batch.results, batch.layout
         n, dofs = len(rows), layout.dofs
         index = np.arange(batch.start, batch.start + n)
         sim_time = (index + 1) * layout.cycle_time  # as CycleRecord.time
@@ -253,28 +253,30 @@ class BatchEncoder:
         outputs, message = self._blank(self.records.output, n)
         message["sim_time"] = sim_time
         for k, name in enumerate(otg_fields.OUTPUT_VECTORS):
-            message[name] = rows["setpoint"][:, k]
+            message[name] = results["setpoint"][:, k]
         limit = np.array(limits)[which]
         for k, name in enumerate(OUTPUT_LIMIT_FIELDS):
             message[name] = limit[:, k * dofs: (k + 1) * dofs]
         message["time"] = rows["output_time"]
         message["trajectory_duration"] = rows["trajectory_duration"]
-        message["otg_compute_time"] = rows["compute_time"]
-        for name in ("result", "status", "new_calculation", "recalculated"):
-            message[name] = rows[name]
+        message["otg_compute_time"] = results["compute_time"]
+        message["result"] = results["result"]
+        message["status"] = rows["status"]
+        message["new_calculation"] = rows["new_calculation"]
+        message["recalculated"] = results["recalculated"]
         message["cycle"] = index
 
         axes, message = self._blank(self.records.axes, n)
         message["sim_time"] = sim_time
         message["cycle"] = index
         drive = message["axes"]
-        setpoint = rows["setpoint"][:, :, layout.drive_axis]  # (cycles, p v a j, drives)
+        setpoint = results["setpoint"][:, :, layout.drive_axis]  # (cycles, p v a j, drives)
         for k, name in enumerate(AXIS_FIELDS[:4]):
             drive[name] = setpoint[:, k]
-        drive["measured_position"] = rows["encoder_position"]
+        drive["measured_position"] = results["encoder_position"]
         drive["measured_velocity"] = rows["encoder_velocity"]
-        drive["following_error"] = setpoint[:, 0] - rows["motor_position"]
-        drive["effort"] = rows["effort"]
+        drive["following_error"] = setpoint[:, 0] - results["motor_position"]
+        drive["effort"] = results["effort"]
         return stamps, [inputs, outputs, axes]
 
     def _blank(self, kind: FixedMessage, n: int) -> tuple[np.ndarray, np.ndarray]:

@@ -126,7 +126,7 @@ class Twin:
             observers.append(self.cycle_estimate)
         if recorders:
             observers.append(RecordFeed(recorders, self.plc, self.plant, self.otg, self.drive_axis,
-                                        self.scenario.cycle_time, self.data))
+                                        self.scenario.cycle_time, self.data, rows))
         if progress is not None:
             observers.append(ProgressReport(progress, self.plc, self.scenario.cycle_time))
         before = [x for x in self.plc_io if isinstance(x, DigitalInputs)]

@@ -61,6 +61,14 @@ class ResultRows(System):
              "    rows._filled = i + 1\n", namespace)
         return namespace["update"]
 
+    def window(self, start: int, n: int) -> np.ndarray:
+        """Rows `start` … `start + n − 1` (a view when they lie in one chunk, as batches of a
+        divisor of `CHUNK` cycles do)."""
+        chunk, offset = divmod(start, self.CHUNK)
+        if offset + n <= self.CHUNK:
+            return np.frombuffer(self._chunks[chunk], self.dtype, count=n, offset=offset * self._size)
+        return self.table()[start: start + n]
+
     def table(self) -> np.ndarray:
         """Every row so far, one per cycle (`dtype`)."""
         if not self._chunks:
@@ -71,15 +79,18 @@ class ResultRows(System):
 
 class RecordFeed(System):
     """Hands each cycle to the recorders: one `CycleRecord` (the OTG call exactly as made, the
-    drives afterwards) per cycle to a `Recorder`; to a `BatchRecorder` the same values packed into
-    a preallocated `CycleBatch`, handed over when it is full and by `flush` (before the recorders
-    close)."""
+    drives afterwards) per cycle to a `Recorder`; to a `BatchRecorder` the same values as a
+    `CycleBatch` — what `rows` (the run's `ResultRows`, which runs before the feed) packed, and the
+    rest packed here into preallocated rows — handed over when it is full and by `flush` (before
+    the recorders close)."""
 
     name = "recorders"
 
     def __init__(self, recorders: Sequence[Recorder], plc: PlcProgramSeat, plant: PhysicsTask, otg: OtgView,
-                 drive_axis: list[int], cycle_time: float, data: mujoco.MjData, batch_cycles: int = BATCH_CYCLES):
+                 drive_axis: list[int], cycle_time: float, data: mujoco.MjData, rows: ResultRows,
+                 batch_cycles: int = BATCH_CYCLES):
         super().__init__()
+        self.results = rows
         self.recorders = [r for r in recorders if not takes_batches(r)]
         self.batch_recorders = [r for r in recorders if takes_batches(r)]
         self.otg, self.drive_axis, self.cycle_time, self.data = otg, drive_axis, cycle_time, data
@@ -157,23 +168,19 @@ class RecordFeed(System):
         """`_capture()`: the cycle's row of the batch (one `pack_into`, so a cycle is in the batch
         whole or not at all) and the body poses; a full batch goes to the batch recorders. A
         closure over the signals and buffers (no attribute lookups per cycle)."""
-        plc, plant, otg, feed = self.plc, self.plant, self.otg, self
-        state, setpoint, compute, result, status, recalculated = (
-            plc.otg_state, plc.setpoint, plc.compute_time, plc.result, plc.status, plc.recalculated)
-        position, velocity, motor, effort = (
-            plant.encoder_position, plant.encoder_velocity, plant.motor_position, plant.effort)
+        otg, feed, state, status, velocity = self.otg, self, self.plc.otg_state, self.plc.status, self.plant.encoder_velocity
         pack, size, buffer, batch = self.layout.struct.pack_into, self.layout.struct.size, self._buffer, self.batch_cycles
-        xpos, xquat, xpos_rows, xquat_rows = self.data.xpos, self.data.xquat, self._xpos, self._xquat
+        xpos, xquat = self.data.xpos, self.data.xquat
+        xpos_rows, xquat_rows = list(self._xpos), list(self._xquat)  # views of each row (cheaper to fill)
         duration = trajectory_duration
 
         def capture() -> None:
             i = feed._filled
-            current, (p, v, a, j), out = state.value, setpoint.value, otg.output
-            pack(buffer, i * size, *current[0], *current[1], *current[2], *p, *v, *a, *j, out.time, duration(out),
-                 compute.value, *position.value, *velocity.value, *motor.value, *effort.value, result.value,
-                 status.value, feed.revision, out.new_calculation, recalculated.value)
-            xpos_rows[i] = xpos
-            xquat_rows[i] = xquat
+            current, out = state.value, otg.output
+            pack(buffer, i * size, *current[0], *current[1], *current[2], out.time, duration(out), *velocity.value,
+                 status.value, feed.revision, out.new_calculation)
+            xpos_rows[i][...] = xpos
+            xquat_rows[i][...] = xquat
             feed._filled = i + 1
             if i + 1 == batch:
                 feed._hand_over()
@@ -193,7 +200,8 @@ class RecordFeed(System):
         n = self._filled
         if not n:
             return
-        batch = CycleBatch(self.layout, self._start, self._rows[:n], self._xpos[:n], self._xquat[:n], self.static_inputs)
+        batch = CycleBatch(self.layout, self._start, self._rows[:n], self.results.window(self._start, n),
+                           self._xpos[:n], self._xquat[:n], self.static_inputs)
         for r in self.batch_recorders:
             r.cycles(batch)  # type: ignore[attr-defined]
         self._start += n

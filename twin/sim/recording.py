@@ -84,30 +84,24 @@ class Recorder(Protocol):
 
 
 class CycleLayout:
-    """The row of one cycle in a `CycleBatch` for `dofs` axes and the drives of `drive_axis` (the
-    axis of each drive): a numpy structured `dtype` and the `struct` that packs Python values
-    into it (the same bytes: little endian, no padding)."""
+    """The row of one cycle in `CycleBatch.rows` — what the run's result rows do not hold already —
+    for `dofs` axes and the drives of `drive_axis` (the axis of each drive): a numpy structured
+    `dtype` and the `struct` that packs Python values into it (the same bytes: little endian, no
+    padding)."""
 
     def __init__(self, dofs: int, drive_axis: list[int], cycle_time: float, nbody: int):
         drives = len(drive_axis)
         self.dofs, self.drive_axis, self.cycle_time, self.nbody = dofs, list(drive_axis), cycle_time, nbody
         self.dtype = np.dtype([
             ("current", "<f8", (3, dofs)),  # p [m], v [m/s], a [m/s²] the OTG planned from (otg_input current_*)
-            ("setpoint", "<f8", (4, dofs)),  # its new p, v, a, j (otg_output new_*)
             ("output_time", "<f8"),  # otg_output time [s]
             ("trajectory_duration", "<f8"),  # [s]
-            ("compute_time", "<f8"),  # otg_compute_time [s]
-            ("encoder_position", "<f8", (drives,)),  # [m]
             ("encoder_velocity", "<f8", (drives,)),  # [m/s]
-            ("motor_position", "<f8", (drives,)),  # [m]
-            ("effort", "<f8", (drives,)),  # [N]
-            ("result", "<i4"),
             ("status", "<i4"),
             ("input_revision", "<i4"),
             ("new_calculation", "?"),
-            ("recalculated", "?"),
         ])
-        self.struct = struct.Struct(f"<{7 * dofs + 3 + 4 * drives}d3i2?")
+        self.struct = struct.Struct(f"<{3 * dofs + 2 + drives}d2i?")
         assert self.struct.size == self.dtype.itemsize
 
 
@@ -119,6 +113,9 @@ class CycleBatch(NamedTuple):
     layout: CycleLayout
     start: int
     rows: np.ndarray  # layout.dtype, one per cycle
+    results: np.ndarray  # the run's result rows of these cycles (`twin.sim.observers.ResultRows.dtype`:
+    # setpoint (4, dofs) new p, v, a, j; encoder_position, motor_position, tool_position, effort per
+    # drive; compute_time; result; recalculated)
     xpos: np.ndarray  # (cycles, nbody, 3) MjData.xpos at each cycle's end [m]
     xquat: np.ndarray  # (cycles, nbody, 4) MjData.xquat (w, x, y, z) at each cycle's end
     inputs: Mapping[int, dict[str, Any]]  # input_revision → the OTG input's other fields (static_input_fields)
@@ -126,8 +123,8 @@ class CycleBatch(NamedTuple):
     def since(self, index: int) -> CycleBatch:
         """The cycles from `index` on."""
         skip = min(max(index - self.start, 0), len(self.rows))
-        return self._replace(start=self.start + skip, rows=self.rows[skip:], xpos=self.xpos[skip:],
-                             xquat=self.xquat[skip:])
+        return self._replace(start=self.start + skip, rows=self.rows[skip:], results=self.results[skip:],
+                             xpos=self.xpos[skip:], xquat=self.xquat[skip:])
 
 
 class BatchRecorder(Recorder, Protocol):
