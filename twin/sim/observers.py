@@ -108,7 +108,7 @@ class RecordFeed(System):
         self.static_inputs: dict[int, dict] = {}  # revision → its static input (CycleBatch.inputs)
         self.cycle = 0
         self.wall_time = 0.0
-        self.layout = CycleLayout(len(plc.setpoint.value[0]), drive_axis, cycle_time, data.xpos.shape[0])
+        self.layout = CycleLayout(len(plc.setpoint.value[0]), drive_axis, cycle_time)
         self.batch_cycles = batch_cycles
         self._buffer = bytearray(self.layout.struct.size * batch_cycles if self.batch_recorders else 0)
         self._rows = np.frombuffer(self._buffer, self.layout.dtype)

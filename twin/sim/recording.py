@@ -89,9 +89,9 @@ class CycleLayout:
     `dtype` and the `struct` that packs Python values into it (the same bytes: little endian, no
     padding)."""
 
-    def __init__(self, dofs: int, drive_axis: list[int], cycle_time: float, nbody: int):
+    def __init__(self, dofs: int, drive_axis: list[int], cycle_time: float):
         drives = len(drive_axis)
-        self.dofs, self.drive_axis, self.cycle_time, self.nbody = dofs, list(drive_axis), cycle_time, nbody
+        self.dofs, self.drive_axis, self.cycle_time = dofs, list(drive_axis), cycle_time
         self.dtype = np.dtype([
             ("current", "<f8", (3, dofs)),  # p [m], v [m/s], a [m/s²] the OTG planned from (otg_input current_*)
             ("output_time", "<f8"),  # otg_output time [s]
