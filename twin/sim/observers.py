@@ -6,7 +6,6 @@ from __future__ import annotations
 import struct
 import time as wallclock
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import mujoco
 import numpy as np
@@ -47,19 +46,23 @@ class ResultRows(System):
         self.update = self._row_packer()  # type: ignore[method-assign, assignment]
 
     def _row_packer(self) -> Callable[[float], None]:
-        """`update`: the inputs' values packed as one row (built as one expression)."""
-        signals = [self.inputs[port] for port in self.PORTS]
-        namespace: dict[str, Any] = {f"s{i}": s for i, s in enumerate(signals)} | {"pack": self._pack, "rows": self}
-        values = ", ".join(f"*s{i}.value" for i in range(1, 5))
-        exec("def update(t):\n"
-             "    i = rows._filled\n"
-             "    if i == rows.CHUNK:\n"
-             "        rows._chunks.append(bytearray(rows.CHUNK * rows._size))\n"
-             "        i = 0\n"
-             "    p, v, a, j = s0.value\n"
-             f"    pack(rows._chunks[-1], i * rows._size, *p, *v, *a, *j, {values}, s5.value, s6.value, s7.value)\n"
-             "    rows._filled = i + 1\n", namespace)
-        return namespace["update"]
+        """`update`: the inputs' values packed as one row (a closure over the signals; a new chunk
+        every `CHUNK` rows)."""
+        setpoint, position, motor, tool, effort, compute, result, recalculated = (
+            self.inputs[port] for port in self.PORTS)
+        pack, size, chunk_rows, rows = self._pack, self._size, self.CHUNK, self
+
+        def update(t: float) -> None:
+            i = rows._filled
+            if i == chunk_rows:
+                rows._chunks.append(bytearray(chunk_rows * size))
+                i = 0
+            p, v, a, j = setpoint.value
+            pack(rows._chunks[-1], i * size, *p, *v, *a, *j, *position.value, *motor.value, *tool.value,
+                 *effort.value, compute.value, result.value, recalculated.value)
+            rows._filled = i + 1
+
+        return update
 
     def window(self, start: int, n: int) -> np.ndarray:
         """Rows `start` … `start + n − 1` (a view when they lie in one chunk, as batches of a
