@@ -8,17 +8,19 @@ Shares of the run's wall time (measured inside the run): physics = `mj_step1` + 
 drives = the rest of the plant task (encoders, interpolation, control writes); OTG = the `update`
 calls (with an SCL program in the loop: the program's call, which calls "RuckigOtg"); logging = the
 recorder feed (with CDR: each cycle's capture and the batches' encoding and log calls, the last
-batch included); loop = everything else in the PLC cycle. RTF is over the cycle loop; "CPU µs"
-also holds the recorder's start (metadata, attachments, scene: ~3 ms) and close. The "plc" column says what commands the
+batch included); loop = everything else in the PLC cycle. The "plc" column says what commands the
 OTG: the YAML sequence or the SCL program (`plc:`, scl backend only); after the table, the RTF of
-the SCL program against the YAML sequence of the same moves, each backend and log alike. "raw RTF" is plain
-`mj_step` of the same compiled model for the same number of steps in the same process; "ratio" =
-RTF / raw RTF. "CPU µs" is the main thread's CPU time per PLC cycle (it barely moves with other
-jobs' load on a shared machine). A run whose sequence did not complete is marked INVALID.
+the SCL program against the YAML sequence of the same moves, each backend and log alike. RTF is
+simulated time / wall time of the cycle loop; "raw RTF" is plain `mj_step` of the same compiled
+model for the same number of steps in the same process; "ratio" = RTF / raw RTF. "CPU µs" is the
+main thread's CPU time per PLC cycle over the whole `Twin.run` (it barely moves with other jobs'
+load on a shared machine), the recorder's start (metadata, attachments, scene: ~3 ms) and close
+included; "cycles CPU µs" is the same without those (1000 / it is the real-time factor of a run
+that has a core to itself). A run whose sequence did not complete is marked INVALID.
 
 With `--reference REV`, `git archive REV` is unpacked into a temporary folder and each case runs
 there (in a subprocess) and here in turn, `--turns` times; the table gives the median RTF and CPU µs
-of both and their ratio (this tree ÷ reference).
+of both and their ratio (this tree ÷ reference), and both sides' cycles CPU µs.
 """
 
 from __future__ import annotations
@@ -78,6 +80,10 @@ def measure(scenario: str, backend: str, logging: str | None, profile: bool = Tr
         recorders = [McapRecorder(Path(tempfile.mkdtemp()) / "bench.mcap", encoding=logging)]
     plant = getattr(twin, "plant", None) or twin.physics
     plant.profile = profile
+    outside = [0.0]  # CPU time in the recorders' start and close [s]
+    for recorder in recorders:
+        for name in ("start", "close"):
+            setattr(recorder, name, _timed(getattr(recorder, name), outside))
     cpu_start = time.thread_time()
     result = twin.run(recorders)
     cpu = time.thread_time() - cpu_start
@@ -95,8 +101,19 @@ def measure(scenario: str, backend: str, logging: str | None, profile: bool = Tr
         "physics": physics / wall, "drives": max(t["physics_and_drives"] - physics, 0.0) / wall,
         "otg": t["otg"] / wall, "logging": t["recording"] / wall,
         "loop": max(wall - t["otg"] - t["physics_and_drives"] - t["recording"], 0.0) / wall,
-        "cpu_us": cpu / result.cycles * 1e6,
+        "cpu_us": cpu / result.cycles * 1e6, "loop_cpu_us": (cpu - outside[0]) / result.cycles * 1e6,
     }
+
+
+def _timed(method, spent: list[float]):
+    """`method`, adding the main thread's CPU time inside it to `spent[0]`."""
+    def timed(*args):
+        start = time.thread_time()
+        try:
+            return method(*args)
+        finally:
+            spent[0] += time.thread_time() - start
+    return timed
 
 
 def _reference_tree(rev: str) -> Path:
@@ -139,7 +156,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.reference:
         return _compare(args, cases)
     header = (f"{'model':15} {'plc':4} {'otg':6} {'log':4} {'cycles':>6} {'RTF':>7} {'raw RTF':>8} {'ratio':>6} "
-              f"{'physics':>8} {'drives':>7} {'otg':>6} {'logging':>8} {'loop':>6} {'CPU µs':>7}")
+              f"{'physics':>8} {'drives':>7} {'otg':>6} {'logging':>8} {'loop':>6} {'CPU µs':>7} {'cycles CPU µs':>14}")
     print(header)
     print("-" * len(header))
     rows: dict[tuple[str, str, str | None], list[dict]] = {}
@@ -153,7 +170,8 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{model_name:15} {_plc(scenario):4} {backend:6} {logging or 'no':4} {row['cycles']:6d} "
                       f"{row['rtf']:7.1f} {row['raw_rtf']:8.1f} {row['rtf'] / row['raw_rtf']:6.3f} "
                       f"{row['physics']:8.0%} {row['drives']:7.0%} {row['otg']:6.0%} {row['logging']:8.0%} "
-                      f"{row['loop']:6.0%} {row['cpu_us']:7.1f}" + ("" if row["complete"] else f"  INVALID: {row['error']}"))
+                      f"{row['loop']:6.0%} {row['cpu_us']:7.1f} {row['loop_cpu_us']:14.1f}"
+                      + ("" if row["complete"] else f"  INVALID: {row['error']}"))
                 sys.stdout.flush()
     _program_against_sequence(rows, args.turns)
     return 0
@@ -181,7 +199,7 @@ def _compare(args, cases) -> int:
     tree = _reference_tree(args.reference)
     print(f"reference: {args.reference} unpacked in {tree}; {args.turns} turns each, turn about; medians")
     header = (f"{'model':15} {'otg':6} {'log':4} {'RTF here':>9} {'RTF ref':>8} {'ratio':>6} "
-              f"{'CPU µs here':>12} {'CPU µs ref':>11} {'ratio':>6}")
+              f"{'CPU µs here':>12} {'CPU µs ref':>11} {'ratio':>6} {'cycles CPU µs here':>19} {'ref':>6}")
     print(header)
     print("-" * len(header))
     for model_name, scenario in cases:
@@ -195,8 +213,9 @@ def _compare(args, cases) -> int:
                     here.append(_here(scenario, backend, logging))
                 rh, rr = (statistics.median(r["rtf"] for r in rows) for rows in (here, ref))
                 ch, cr = (statistics.median(r["cpu_us"] for r in rows) for rows in (here, ref))
+                lh, lr = (statistics.median(r["loop_cpu_us"] for r in rows) for rows in (here, ref))
                 print(f"{model_name:15} {backend:6} {logging or 'no':4} {rh:9.1f} {rr:8.1f} {rh / rr:6.3f} "
-                      f"{ch:12.1f} {cr:11.1f} {ch / cr:6.3f}")
+                      f"{ch:12.1f} {cr:11.1f} {ch / cr:6.3f} {lh:19.1f} {lr:6.1f}")
                 sys.stdout.flush()
     return 0
 
