@@ -119,20 +119,27 @@ class RecordFeed(System):
         self._xquat = np.empty((len(self._rows), *data.xquat.shape))
         self._filled = 0  # rows of the batch in progress
         self._start = 0  # cycle index of its first row
-        if not self.recorders:
-            self._record = lambda: None  # type: ignore[method-assign]
-        self._capture = self._capturer() if self.batch_recorders else lambda: None
+        nothing: Callable[[], None] = lambda: None  # noqa: E731
+        self.update = self._updater(self._record if self.recorders else nothing,  # type: ignore[method-assign, assignment]
+                                    self._capturer() if self.batch_recorders else nothing)
 
-    def update(self, t: float) -> None:
-        start = wallclock.perf_counter()
-        if self.plc.command_changed.value:
-            self.static_input = static_input_fields(self.otg.input)
-            self.revision += 1
-            self.static_inputs[self.revision] = self.static_input
-        self._record()
-        self._capture()
-        self.cycle += 1
-        self.wall_time += wallclock.perf_counter() - start
+    def _updater(self, record: Callable[[], None], capture: Callable[[], None]) -> Callable[[float], None]:
+        """`update`: a new static-input revision when the command changed, the cycle's record and
+        its batch row, timed into `wall_time`."""
+        feed, changed, otg, perf = self, self.plc.command_changed, self.otg, wallclock.perf_counter
+
+        def update(t: float) -> None:
+            start = perf()
+            if changed.value:
+                feed.static_input = static_input_fields(otg.input)
+                feed.revision += 1
+                feed.static_inputs[feed.revision] = feed.static_input
+            record()
+            capture()
+            feed.cycle += 1
+            feed.wall_time += perf() - start
+
+        return update
 
     def _record(self) -> None:
         plc, plant = self.plc, self.plant
