@@ -44,7 +44,9 @@ class PhysicsTask(System):
         if isinstance(drives, NativeDrives):
             drives.attach(interpolator)
         self.ctrl_index = _as_slice(drives.ctrl_index)
-        self._ctrl, self._sensordata = data.ctrl, data.sensordata  # views into MjData, fetched once
+        # what every update uses, fetched once (MjData's arrays are views)
+        self._fixed = (model, data, data.ctrl, data.sensordata, self.ctrl_index, encoders, drives, interpolator,
+                       mujoco.mj_step1, mujoco.mj_step2)
         self.profile = False  # when True, `physics_time` accumulates the wall time inside mj_step1/2
         self.physics_time = 0.0
         self.wall_time = 0.0  # wall time of the updates [s]
@@ -64,16 +66,13 @@ class PhysicsTask(System):
     def update(self, t: float) -> None:
         perf = time.perf_counter
         start = perf()
+        m, d, ctrl, sensordata, index, encoders, drives, interpolator, step1, step2 = self._fixed
         p, v, a, _ = self.setpoint.value
-        self.interpolator.next_cycle(p, v, a)
-        m, d = self.model, self.data
-        ctrl, sensordata = self._ctrl, self._sensordata
-        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
-        index, encoders, drives = self.ctrl_index, self.encoders, self.drives
+        interpolator.next_cycle(p, v, a)
         if self.profile:
             self._steps_profiled()
         elif isinstance(drives, NativeDrives):
-            rows = drives.controls(self.interpolator)
+            rows = drives.controls(interpolator)
             if self.late_steps is not None:
                 rows = _arrived_late(rows, self.late_steps.value)
             if encoders.delayed:
@@ -90,7 +89,7 @@ class PhysicsTask(System):
                     step1(m, d)
         else:
             force, read, sample = drives.force, encoders.read, encoders.sample
-            table = self.interpolator.table().tolist()
+            table = interpolator.table().tolist()
             if self.late_steps is not None:
                 table = _arrived_late(table, self.late_steps.value)
             for row in table:
