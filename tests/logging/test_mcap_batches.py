@@ -9,6 +9,7 @@ import signal
 import struct
 from pathlib import Path
 
+import numpy as np
 import pytest
 from mcap.reader import make_reader
 
@@ -155,3 +156,20 @@ def test_live_view_gets_the_batched_cycles(tmp_path):
     position = {message: k for k, message in enumerate(logged)}
     indices = [position[m] for m in received]  # each one is a logged message …
     assert indices == sorted(indices) and len(set(indices)) == len(indices)  # … in the log's order
+
+
+def test_result_rows_in_small_chunks_give_the_same_run_and_log(tmp_path, monkeypatch):
+    """Batches that straddle the result rows' chunks (512 cycles against chunks of 700 rows) and a
+    table of many chunks: the same log as from records, the same result arrays as one big chunk."""
+    from twin.sim.observers import ResultRows
+
+    expected = _twin("dual_racking").run([])
+    monkeypatch.setattr(ResultRows, "CHUNK", 700)
+    batched, per_record = McapRecorder(tmp_path / "batched.mcap"), McapRecorder(tmp_path / "records.mcap")
+    per_record.batched = False
+    result = _twin("dual_racking").run([batched, per_record])
+    assert result.cycles == expected.cycles > 5 * 700
+    for name in ("setpoint", "measured", "actual", "tool", "following_error", "effort", "result", "recalculated"):
+        assert np.array_equal(getattr(result, name), getattr(expected, name)), name
+    a, b = _messages(tmp_path / "batched.mcap"), _messages(tmp_path / "records.mcap")
+    assert all(a[topic] == b[topic] for topic in PER_CYCLE_TOPICS)
