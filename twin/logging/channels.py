@@ -130,7 +130,7 @@ class CycleEncoder:
         d = record.otg_input
         if record.input_revision != self._revision or not self._template:
             self._template = bytearray(self.pack_input(record.index, record.time, d))
-            self._limits = self._output_limits(d)
+            self._limits = self.output_limits(d)
             self._revision = record.input_revision
             return bytes(self._template)
         template = self._template
@@ -178,7 +178,7 @@ class CycleEncoder:
         )
 
     @staticmethod
-    def _output_limits(d: dict[str, Any]) -> tuple[float, ...]:
+    def output_limits(d: dict[str, Any]) -> tuple[float, ...]:
         """The effective limits (`OUTPUT_LIMIT_FIELDS`) of an input, flattened."""
         v_max, a_max = d["max_velocity"], d["max_acceleration"]
         v_min, a_min = d.get("min_velocity"), d.get("min_acceleration")
@@ -230,7 +230,7 @@ class BatchEncoder:
             zeros = [0.0] * dofs  # the current state and time are written over for each cycle
             d = {**static, "current_position": zeros, "current_velocity": zeros, "current_acceleration": zeros}
             known = self._revisions[revision] = (np.frombuffer(self.records.pack_input(0, 0.0, d), np.uint8),
-                                                 self.records._output_limits(d))
+                                                 self.records.output_limits(d))
         return known
 
     def encode(self, batch: CycleBatch) -> tuple[np.ndarray, list[np.ndarray]]:
