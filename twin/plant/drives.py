@@ -14,6 +14,7 @@ applied once per PLC cycle; the physics steps only copy rows.
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,7 +104,9 @@ class Interpolator:
         self.n = n
         self.previous: list[float] = [0.0] * (3 * dofs)
         self.current: list[float] = [0.0] * (3 * dofs)
-        self._state = np.zeros(6 * dofs)  # `state()`, filled in place
+        self._state_bytes = bytearray(6 * dofs * 8)  # `state()`: packed in place (cheaper than from a list)
+        self._state = np.frombuffer(self._state_bytes, "<f8")
+        self._pack_state = struct.Struct(f"<{6 * dofs}d").pack_into
 
     def reset(self, p: list[float], v: list[float], a: list[float]) -> None:
         """Axis states at rest before the first cycle."""
@@ -115,9 +118,8 @@ class Interpolator:
 
     def state(self) -> np.ndarray:
         """[previous p, v, a, current p, v, a] of the axes; one array, refilled by each call."""
-        state = self._state
-        state[:] = self.previous + self.current
-        return state
+        self._pack_state(self._state_bytes, 0, *self.previous, *self.current)
+        return self._state
 
     def table(self) -> np.ndarray:
         return self.basis.dot(self.state()).reshape(self.steps, 3 * self.n)  # dot: less call overhead than @
