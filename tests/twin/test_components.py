@@ -62,6 +62,22 @@ def test_encoder_latency_and_quantisation():
     assert seen[4] == (pytest.approx(0.030), 3.0)
 
 
+@pytest.mark.parametrize("positions, velocities", [([0, 3, 6], [1, 4, 7]), ([7, 1, 4], [2, 8, 0]), ([5], [2])],
+                         ids=["evenly spaced", "scattered", "one drive"])
+def test_encoder_without_latency_reads_the_current_sensors_quantised(positions, velocities):
+    """Each sensor address layout (strided views, or picked from the list) reads each drive's
+    current position rounded to its resolution and its current velocity, as plain floats."""
+    resolution = [1e-3, 2.5e-4, 1e-6][: len(positions)]
+    enc = Encoders(positions, velocities, resolution, [0] * len(positions))
+    sensors = np.random.default_rng(3).uniform(-1.0, 1.0, 9)
+    enc.prime(sensors)
+    sensors[:] = np.random.default_rng(4).uniform(-1.0, 1.0, 9)  # read without sampling: the current values
+    measured, speed = enc.read()
+    assert measured == [math.floor(float(sensors[a]) / r + 0.5) * r for a, r in zip(positions, resolution)]
+    assert speed == [float(sensors[a]) for a in velocities]
+    assert all(type(x) is float for x in measured + speed)
+
+
 def test_pid_mapping_equals_the_cascade():
     g = ServoGains(kv=150.0, kpv=2e4, tn=0.008, velocity_feedforward=1.0, acceleration_feedforward=1.0,
                    force_limit=1885.0)

@@ -29,6 +29,8 @@ class Encoders:
         self._slots = [self._ring[i] for i in range(self._depth)]  # views, reused every step
         self._sensordata = np.zeros(0)
         self._pick = operator.itemgetter(*(position_adr + velocity_adr))  # from sensordata.tolist()
+        self._addresses = (position_adr, velocity_adr)
+        self._views: tuple[np.ndarray, np.ndarray] | None = None  # see `prime`
         self._n = n
         self._step = 0
 
@@ -37,6 +39,8 @@ class Encoders:
         self._sensordata = sensordata
         self._ring[:] = sensordata[self._index]
         self._step = 0
+        views = [_strided(sensordata, adr) for adr in self._addresses]
+        self._views = (views[0], views[1]) if views[0] is not None and views[1] is not None else None
 
     def sample(self, sensordata: np.ndarray) -> None:
         self._step += 1
@@ -50,7 +54,21 @@ class Encoders:
     def read(self) -> tuple[list[float], list[float]]:
         """(positions, velocities) as Python lists: the PLC cycle's read and the Python drive loop's
         per-step read (plain floats are faster than numpy for a few drives)."""
-        raw = self._delayed().tolist() if self.delayed else self._pick(self._sensordata.tolist())
         n, floor = self._n, math.floor
-        positions = [floor(x / r + 0.5) * r for x, r in zip(raw[:n], self._resolution_list)]
-        return positions, list(raw[n:])
+        if self.delayed:
+            raw = self._delayed().tolist()
+            measured, velocities = raw[:n], raw[n:]
+        elif self._views is not None:  # the sensors at evenly spaced addresses: two strided views
+            measured, velocities = self._views[0].tolist(), self._views[1].tolist()
+        else:
+            picked = self._pick(self._sensordata.tolist())
+            measured, velocities = picked[:n], list(picked[n:])
+        return [floor(x / r + 0.5) * r for x, r in zip(measured, self._resolution_list)], velocities
+
+
+def _strided(array: np.ndarray, addresses: list[int]) -> np.ndarray | None:
+    """`array[addresses]` as a view when the addresses are evenly spaced and ascending, else None."""
+    step = addresses[1] - addresses[0] if len(addresses) > 1 else 1
+    if step < 1 or addresses != list(range(addresses[0], addresses[0] + step * len(addresses), step)):
+        return None
+    return array[addresses[0]: addresses[-1] + 1: step]
