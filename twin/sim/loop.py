@@ -126,7 +126,7 @@ class Twin:
             observers.append(self.cycle_estimate)
         if recorders:
             observers.append(RecordFeed(recorders, self.plc, self.plant, self.otg, self.drive_axis,
-                                        self.scenario.cycle_time, self.data))
+                                        self.scenario.cycle_time, self.data, rows))
         if progress is not None:
             observers.append(ProgressReport(progress, self.plc, self.scenario.cycle_time))
         before = [x for x in self.plc_io if isinstance(x, DigitalInputs)]
@@ -182,8 +182,16 @@ class Twin:
         try:
             return self._loop(diagram, rows)
         finally:
-            for r in recorders:
-                r.close()
+            try:
+                for feed in self._feeds(diagram):
+                    feed.flush()  # every completed cycle, also after an error or Ctrl-C
+            finally:
+                for r in recorders:
+                    r.close()
+
+    @staticmethod
+    def _feeds(diagram: Diagram) -> list[RecordFeed]:
+        return [x for x in diagram.phases["observe"] if isinstance(x, RecordFeed)]
 
     def _loop(self, diagram: Diagram, rows: ResultRows) -> RunResult:
         s = self.scenario
@@ -198,21 +206,20 @@ class Twin:
                 break
         else:
             k = max_cycles
+        for feed in self._feeds(diagram):
+            feed.flush()  # the last batch's logging is the loop's work too (in `wall`)
         wall = perf() - wall_start
         self.plc.finish(k)
         return self._result(rows, wall, diagram)
 
     def _result(self, rows: ResultRows, wall: float, diagram: Diagram) -> RunResult:
         s, events = self.scenario, self.events
-        c = rows.columns()
+        table = rows.table()
+        c = {name: np.ascontiguousarray(table[name]) for name in rows.PORTS}
         cycles = len(c["result"])
         axes = list(s.axes.values())
-        n_drives = len(self.drive_axis)
-        sp = np.array(c["setpoint"], dtype=float).reshape(cycles, 4, len(axes))
-        effort = np.array(c["effort"], dtype=float).reshape(cycles, n_drives)
-        actual = np.array(c["motor_position"], dtype=float).reshape(cycles, n_drives)
-        compute = np.array(c["compute_time"], dtype=float)
-        recording = sum(getattr(x, "wall_time", 0.0) for x in diagram.phases["observe"] if isinstance(x, RecordFeed))
+        sp, effort, actual, compute = c["setpoint"], c["effort"], c["motor_position"], c["compute_time"]
+        recording = sum(feed.wall_time for feed in self._feeds(diagram))
         return RunResult(
             scenario=s.name,
             backend=self.otg.name,
@@ -232,13 +239,13 @@ class Twin:
             soft_limits=[a.soft_limits for a in axes],
             time=(np.arange(cycles) + 1) * s.cycle_time,
             setpoint=sp,
-            measured=np.array(c["encoder_position"], dtype=float).reshape(cycles, n_drives),
+            measured=c["encoder_position"],
             actual=actual,
-            tool=np.array(c["tool_position"], dtype=float).reshape(cycles, n_drives),
+            tool=c["tool_position"],
             following_error=sp[:, 0, :][:, self.drive_axis] - actual,
             effort=effort,
-            result=np.array(c["result"], dtype=int),
-            recalculated=np.array(c["recalculated"], dtype=bool),
+            result=c["result"],
+            recalculated=c["recalculated"],
             otg_time=compute,
             sequence_complete=self.plc.done and not any(lvl == "error" for _, lvl, _ in events),
             events=events,

@@ -3,60 +3,100 @@ loop uses — the rows of the `RunResult`, the records for `Recorder`s (MCAP), t
 
 from __future__ import annotations
 
+import struct
 import time as wallclock
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import mujoco
+import numpy as np
 
 from twin.otg.contract import OtgBackend, OtgView, static_input_fields, trajectory_duration
 from twin.plant.machine.signals import MachineProbe
 from twin.sim.physics import PhysicsTask
 from twin.sim.plc import PlcProgramSeat
-from twin.sim.recording import AxisSample, CycleRecord, Recorder
+from twin.sim.recording import BATCH_CYCLES, AxisSample, CycleBatch, CycleLayout, CycleRecord, Recorder, takes_batches
 from twin.sim.system import System
 
 
 class ResultRows(System):
     """Collects one row per cycle of setpoints, encoder readings, motor and tool positions, efforts,
-    OTG results and compute times."""
+    OTG results and compute times: packed into preallocated chunks of a numpy structured array
+    (`table()`), so a run keeps no Python objects per cycle for the garbage collector to walk."""
 
     name = "rows"
-    PORTS = ("setpoint", "encoder_position", "motor_position", "tool_position", "effort", "result",
-             "recalculated", "compute_time")
+    PORTS = ("setpoint", "encoder_position", "motor_position", "tool_position", "effort", "compute_time",
+             "result", "recalculated")
+    CHUNK = 4096  # rows per preallocated chunk
 
     def __init__(self, plc: PlcProgramSeat, plant: PhysicsTask):
         super().__init__()
         for port, signal in zip(self.PORTS, (plc.setpoint, plant.encoder_position, plant.motor_position,
-                                             plant.tool_position, plant.effort, plc.result, plc.recalculated,
-                                             plc.compute_time)):
+                                             plant.tool_position, plant.effort, plc.compute_time, plc.result,
+                                             plc.recalculated)):
             self.input(port, signal)
-        self.rows: list[tuple] = []
-        self.update = self._row_appender()  # type: ignore[method-assign, assignment]
+        dofs, drives = len(plc.setpoint.value[0]), len(plant.encoder_position.value)
+        self.dtype = np.dtype([("setpoint", "<f8", (4, dofs)), ("encoder_position", "<f8", (drives,)),
+                               ("motor_position", "<f8", (drives,)), ("tool_position", "<f8", (drives,)),
+                               ("effort", "<f8", (drives,)), ("compute_time", "<f8"), ("result", "<i8"),
+                               ("recalculated", "?")])
+        self._pack = struct.Struct(f"<{4 * dofs + 4 * drives + 1}dq?").pack_into
+        self._size = self.dtype.itemsize
+        self._chunks: list[bytearray] = []
+        self._filled = self.CHUNK  # rows in the last chunk
+        self.update = self._row_packer()  # type: ignore[method-assign, assignment]
 
-    def _row_appender(self) -> Callable[[float], None]:
-        """`update`: one tuple of the inputs' values appended per cycle (built as one expression)."""
-        signals = [self.inputs[port] for port in self.PORTS]
-        namespace: dict[str, Any] = {f"s{i}": s for i, s in enumerate(signals)} | {"append": self.rows.append}
-        values = ", ".join(f"s{i}.value" for i in range(len(signals)))
-        exec(f"def update(t):\n    append(({values}))\n", namespace)
-        return namespace["update"]
+    def _row_packer(self) -> Callable[[float], None]:
+        """`update`: the inputs' values packed as one row (a closure over the signals; a new chunk
+        every `CHUNK` rows)."""
+        setpoint, position, motor, tool, effort, compute, result, recalculated = (
+            self.inputs[port] for port in self.PORTS)
+        pack, size, chunk_rows, rows = self._pack, self._size, self.CHUNK, self
 
-    def columns(self) -> dict[str, list]:
-        columns = list(zip(*self.rows)) if self.rows else [()] * len(self.PORTS)
-        return {port: list(column) for port, column in zip(self.PORTS, columns)}
+        def update(t: float) -> None:
+            i = rows._filled
+            if i == chunk_rows:
+                rows._chunks.append(bytearray(chunk_rows * size))
+                i = 0
+            p, v, a, j = setpoint.value
+            pack(rows._chunks[-1], i * size, *p, *v, *a, *j, *position.value, *motor.value, *tool.value,
+                 *effort.value, compute.value, result.value, recalculated.value)
+            rows._filled = i + 1
+
+        return update
+
+    def window(self, start: int, n: int) -> np.ndarray:
+        """Rows `start` … `start + n − 1` (a view when they lie in one chunk, as batches of a
+        divisor of `CHUNK` cycles do)."""
+        chunk, offset = divmod(start, self.CHUNK)
+        if offset + n <= self.CHUNK:
+            return np.frombuffer(self._chunks[chunk], self.dtype, count=n, offset=offset * self._size)
+        return self.table()[start: start + n]
+
+    def table(self) -> np.ndarray:
+        """Every row so far, one per cycle (`dtype`)."""
+        if not self._chunks:
+            return np.zeros(0, self.dtype)
+        full = b"".join(self._chunks[:-1]) + bytes(self._chunks[-1][: self._filled * self._size])
+        return np.frombuffer(full, self.dtype)
 
 
 class RecordFeed(System):
-    """Builds each cycle's `CycleRecord` (the OTG call exactly as made, the drives afterwards) and
-    hands it to the recorders."""
+    """Hands each cycle to the recorders: one `CycleRecord` (the OTG call exactly as made, the
+    drives afterwards) per cycle to a `Recorder`; to a `BatchRecorder` the same values as a
+    `CycleBatch` — what `rows` (the run's `ResultRows`, which runs before the feed) packed, and the
+    rest packed here into preallocated rows — handed over when it is full and by `flush` (before
+    the recorders close)."""
 
     name = "recorders"
 
     def __init__(self, recorders: Sequence[Recorder], plc: PlcProgramSeat, plant: PhysicsTask, otg: OtgView,
-                 drive_axis: list[int], cycle_time: float, data: mujoco.MjData):
+                 drive_axis: list[int], cycle_time: float, data: mujoco.MjData, rows: ResultRows,
+                 batch_cycles: int = BATCH_CYCLES):
         super().__init__()
-        self.recorders, self.otg, self.drive_axis, self.cycle_time, self.data = recorders, otg, drive_axis, cycle_time, data
+        self.results = rows
+        self.recorders = [r for r in recorders if not takes_batches(r)]
+        self.batch_recorders = [r for r in recorders if takes_batches(r)]
+        self.otg, self.drive_axis, self.cycle_time, self.data = otg, drive_axis, cycle_time, data
         self.plc = plc
         for port, signal in (("setpoint", plc.setpoint), ("otg_state", plc.otg_state),
                              ("command_changed", plc.command_changed), ("result", plc.result),
@@ -68,15 +108,41 @@ class RecordFeed(System):
         self.plant = plant
         self.static_input: dict = {}
         self.revision = 0  # counts the static-input snapshots (CycleRecord.input_revision)
+        self.static_inputs: dict[int, dict] = {}  # revision → its static input (CycleBatch.inputs)
         self.cycle = 0
         self.wall_time = 0.0
+        self.layout = CycleLayout(len(plc.setpoint.value[0]), drive_axis, cycle_time)
+        self.batch_cycles = batch_cycles
+        self._buffer = bytearray(self.layout.struct.size * batch_cycles if self.batch_recorders else 0)
+        self._rows = np.frombuffer(self._buffer, self.layout.dtype)
+        self._xpos = np.empty((len(self._rows), *data.xpos.shape))
+        self._xquat = np.empty((len(self._rows), *data.xquat.shape))
+        self._filled = 0  # rows of the batch in progress
+        self._start = 0  # cycle index of its first row
+        nothing: Callable[[], None] = lambda: None  # noqa: E731
+        self.update = self._updater(self._record if self.recorders else nothing,  # type: ignore[method-assign, assignment]
+                                    self._capturer() if self.batch_recorders else nothing)
 
-    def update(self, t: float) -> None:
-        start = wallclock.perf_counter()
+    def _updater(self, record: Callable[[], None], capture: Callable[[], None]) -> Callable[[float], None]:
+        """`update`: a new static-input revision when the command changed, the cycle's record and
+        its batch row, timed into `wall_time`."""
+        feed, changed, otg, perf = self, self.plc.command_changed, self.otg, wallclock.perf_counter
+
+        def update(t: float) -> None:
+            start = perf()
+            if changed.value:
+                feed.static_input = static_input_fields(otg.input)
+                feed.revision += 1
+                feed.static_inputs[feed.revision] = feed.static_input
+            record()
+            capture()
+            feed.cycle += 1
+            feed.wall_time += perf() - start
+
+        return update
+
+    def _record(self) -> None:
         plc, plant = self.plc, self.plant
-        if plc.command_changed.value:
-            self.static_input = static_input_fields(self.otg.input)
-            self.revision += 1
         otg_input = self.static_input.copy()  # the current state as the OTG saw it
         otg_input["current_position"], otg_input["current_velocity"], otg_input["current_acceleration"] = \
             plc.otg_state.value
@@ -90,7 +156,6 @@ class RecordFeed(System):
         ])
         out = self.otg.output
         k = self.cycle
-        self.cycle = k + 1
         result = plc.result.value
         record = new(CycleRecord, (
             k,  # index
@@ -108,7 +173,49 @@ class RecordFeed(System):
         data = self.data
         for r in self.recorders:
             r.cycle(record, data)
-        self.wall_time += wallclock.perf_counter() - start
+
+    def _capturer(self) -> Callable[[], None]:
+        """`_capture()`: the cycle's row of the batch (one `pack_into`, so a cycle is in the batch
+        whole or not at all) and the body poses; a full batch goes to the batch recorders. A
+        closure over the signals and buffers (no attribute lookups per cycle)."""
+        otg, feed, state, status, velocity = self.otg, self, self.plc.otg_state, self.plc.status, self.plant.encoder_velocity
+        pack, size, buffer, batch = self.layout.struct.pack_into, self.layout.struct.size, self._buffer, self.batch_cycles
+        xpos, xquat = self.data.xpos, self.data.xquat
+        xpos_rows, xquat_rows = list(self._xpos), list(self._xquat)  # views of each row (cheaper to fill)
+        duration = trajectory_duration
+
+        def capture() -> None:
+            i = feed._filled
+            current, out = state.value, otg.output
+            pack(buffer, i * size, *current[0], *current[1], *current[2], out.time, duration(out), *velocity.value,
+                 status.value, feed.revision, out.new_calculation)
+            xpos_rows[i][...] = xpos
+            xquat_rows[i][...] = xquat
+            feed._filled = i + 1
+            if i + 1 == batch:
+                feed._hand_over()
+
+        return capture
+
+    def flush(self) -> None:
+        """Hand the cycles captured so far to the batch recorders (again, after an interrupt:
+        they take each cycle once); its time counts in `wall_time`."""
+        start = wallclock.perf_counter()
+        try:
+            self._hand_over()
+        finally:
+            self.wall_time += wallclock.perf_counter() - start
+
+    def _hand_over(self) -> None:
+        n = self._filled
+        if not n:
+            return
+        batch = CycleBatch(self.layout, self._start, self._rows[:n], self.results.window(self._start, n),
+                           self._xpos[:n], self._xquat[:n], self.static_inputs)
+        for r in self.batch_recorders:
+            r.cycles(batch)  # type: ignore[attr-defined]
+        self._start += n
+        self._filled = 0
 
 
 class MachineSampler(System):
