@@ -55,7 +55,7 @@ def test_tune_finds_a_shorter_takt_that_passes_every_check(cli, tmp_path):
 @pytest.mark.slow
 def test_sigint_then_resume_continues_the_study(tmp_path):
     out = tmp_path / "tune"
-    args = [sys.executable, "-m", "twin.cli", "tune", str(PICK_PLACE), *PARAMS, "--trials", "40",
+    args = [sys.executable, "-m", "twin.cli", "tune", str(PICK_PLACE), *PARAMS, "--trials", "400",
             "--workers", "1", "--seed", "5", "--out", str(out)]
     child = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
@@ -76,7 +76,7 @@ def test_sigint_then_resume_continues_the_study(tmp_path):
     first = study(out).trials
     done = [t for t in first if t.state.name == "COMPLETE"]
     cut = [t for t in first if t.user_attrs.get("interrupted")]
-    assert len(done) >= 3 and len(done) < 40
+    assert len(done) >= 3 and len(done) < 400  # (so many that the signal always comes first)
     assert all(t.state.name == "FAIL" for t in cut) and len(cut) <= 1
     assert not [t for t in first if t.state.name == "RUNNING"]
 
@@ -122,20 +122,32 @@ def test_an_existing_study_with_other_settings_is_refused(cli, tmp_path):
 
 @pytest.mark.slow
 def test_two_tune_commands_share_one_study_in_rdb_storage(tmp_path):
-    """What two hosts do with a shared RDB server, here with two processes on one SQLite file."""
+    """What two hosts do with a shared RDB server, here with processes on one SQLite file: a second command
+    continues the study the first left (sharing, deterministic), then two at once bring it to its total
+    without running a trial twice (which of them runs how many is up to the race)."""
     storage = f"sqlite:///{tmp_path / 'shared.db'}"
-    command = [sys.executable, "-m", "twin.cli", "tune", str(PICK_PLACE), *PARAMS, "--trials", "6",
-               "--workers", "1", "--storage", storage, "--study", "shared"]
-    children = [subprocess.Popen([*command, "--seed", str(i), "--out", str(tmp_path / f"host{i}")], cwd=ROOT,
-                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for i in (1, 2)]
+
+    def command(trials: int, seed: int) -> list[str]:
+        return [sys.executable, "-m", "twin.cli", "tune", str(PICK_PLACE), *PARAMS, "--trials", str(trials),
+                "--workers", "1", "--storage", storage, "--study", "shared", "--seed", str(seed),
+                "--out", str(tmp_path / f"host{seed}")]
+
+    for trials, seed in ((3, 1), (5, 2)):
+        done = subprocess.run(command(trials, seed), cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+    trials = optuna.load_study(study_name="shared", storage=storage).trials
+    assert len(trials) == 5  # the second command added two to the three of the first
+    assert len({t.user_attrs["asked_by"] for t in trials}) == 2  # both commands ran trials of the one study
+
+    children = [subprocess.Popen(command(10, seed), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                 text=True) for seed in (3, 4)]
     for child in children:
         _, err = child.communicate(timeout=300)
         assert child.returncode == 0, err
     trials = optuna.load_study(study_name="shared", storage=storage).trials
-    assert 6 <= len(trials) <= 7  # each stops when the study holds 6; both may finish one at the end
+    assert 10 <= len(trials) <= 11  # each stops when the study holds 10; both may finish one at the end
     assert len({t.number for t in trials}) == len(trials)
     assert all(t.state.name == "COMPLETE" for t in trials)
-    assert len({t.user_attrs["asked_by"] for t in trials}) == 2  # both commands ran trials of the one study
 
 
 @pytest.mark.slow
