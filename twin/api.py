@@ -34,12 +34,15 @@ def load(scenario: str | Path | LoadedScenario, overrides: Mapping[str, Any] | N
     return load_scenario(scenario, overrides)
 
 
-def mcap_recorder(path: str | Path, *, encoding: str = "json", live: bool = False, port: int = 8765) -> Recorder:
-    """The MCAP logger for `path` (raises `OutputUnavailable` when it cannot be written)."""
+def mcap_recorder(path: str | Path, *, encoding: str | None = None, live: bool = False,
+                  port: int = 8765) -> Recorder:
+    """The MCAP logger for `path`, per-cycle channels in `encoding` ("cdr", the default, or "json"); raises
+    `OutputUnavailable` when it cannot be written."""
     from twin.logging import LogError, McapRecorder
+    from twin.logging.writer import DEFAULT_ENCODING
 
     try:
-        return McapRecorder(str(path), live=live, port=port, encoding=encoding)
+        return McapRecorder(str(path), live=live, port=port, encoding=encoding or DEFAULT_ENCODING)
     except LogError as exc:
         raise OutputUnavailable(str(exc)) from None
 
@@ -50,12 +53,13 @@ def run_scenario(
     otg: str = "scl",
     overrides: Mapping[str, Any] | None = None,
     mcap: str | Path | None = None,
-    mcap_encoding: str = "json",
+    mcap_encoding: str | None = None,
     recorders: Sequence[Recorder] = (),
     progress: Progress | None = None,
 ) -> RunResult:
     """Load (a path, with `overrides`), build and run a scenario with the `otg` backend, judge it with
-    its checks. `mcap`: also write an MCAP log there; `recorders`: more `Recorder`s to feed."""
+    its checks. `mcap`: also write an MCAP log there (`mcap_encoding`: "cdr", the default as
+    on the command line, or "json"); `recorders`: more `Recorder`s to feed."""
     from twin.sim.loop import build_twin
 
     loaded = load(scenario, overrides)
