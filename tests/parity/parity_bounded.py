@@ -24,7 +24,7 @@ from parity_harness import BACKEND, scl_class
 from parity_multi import MultiCalculator, dof_interface, ruckig_input, write_scl_input
 
 SCENARIOS = ("start", "retarget", "restart")
-STAGES = (1, 2, 3, 5, 8, 13, 40)
+STAGES = (1, 2, 3, 5, 8, 13, 40, 200)
 FOLLOW = 40  # calls compared with ruckig after the takeover
 TOL = parity_multi.TOL
 STATE = (("currentPosition", "p0"), ("currentVelocity", "v0"), ("currentAcceleration", "a0"))
