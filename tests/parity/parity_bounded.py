@@ -185,6 +185,41 @@ def run(runner: BoundedRunner, cases: int, seed: int) -> tuple[list[BoundedOutco
     return outcomes, stats
 
 
+def call_costs(cases: int, seed: int, cpu: str) -> tuple[list[float], list[float]]:
+    """Estimated execution times [s] on `cpu` (twin.transpiler.cost) of every call of a bounded calculation at one
+    stage per call, from the start to the takeover, with the setpoints fed back; and of the one-call FB's
+    calculating call; over `cases` seeded cases of parity_multi's categories."""
+    from twin.resources import scl_sources
+    from twin.transpiler.cost import estimate_seconds, instrumented_program
+
+    ip = instrumented_program(*map(str, scl_sources()))
+    fb = ip.program.instance("RuckigOtg")
+    raw = fb.raw
+
+    def counted() -> float:
+        with ip.counting():
+            fb.run()
+        return estimate_seconds(ip.last_counts, cpu)
+
+    rng = random.Random(seed)
+    bounded, one_call = [], []
+    for index in range(cases):
+        case = parity_multi.draw(rng, parity_multi.category_of(index))
+        n = case["n"]
+        for stages in (0, 1):
+            write_scl_input(raw.input, case)
+            raw.enable, raw.reset = False, False
+            fb.run()
+            raw.enable, raw.cycleTime, raw.stagesPerCycle = True, float(case["dt"]), stages
+            (bounded if stages else one_call).append(counted())
+            while raw.calculating:
+                raw.input.currentPosition[0:n] = raw.output.newPosition[0:n]
+                raw.input.currentVelocity[0:n] = raw.output.newVelocity[0:n]
+                raw.input.currentAcceleration[0:n] = raw.output.newAcceleration[0:n]
+                bounded.append(counted())
+    return bounded, one_call
+
+
 def describe(outcome: BoundedOutcome) -> str:
     return (f"{outcome.scenario}, {outcome.stages} stages per call, {outcome.case['category']} "
             f"{outcome.case!r}: {outcome.failures[:3]}")

@@ -25,7 +25,16 @@ def test_bounded_calculations_take_over_with_ruckigs_plan_from_the_takeover_stat
     assert {o.scenario for o in outcomes if o.followed} == set(parity_bounded.SCENARIOS)
     assert stats["error"] > 0 and stats["followed calls"] > 20 * CASES
     latencies = {o.latency for o in outcomes if o.takeover}
-    assert 1 in latencies and max(latencies) == 37 * 4 + 5
+    assert 1 in latencies and max(latencies) == 38 * 4 + 5
+
+
+def test_every_stage_fits_a_quarter_millisecond_on_a_1516_3_over_the_parity_categories():
+    """At one stage per call, every call of a bounded calculation (start, stages, takeover) over the categories of
+    parity_multi stays within 0.25 ms on a CPU 1516-3 by the cost model; the one-call FB does not."""
+    bounded, one_call = parity_bounded.call_costs(60, seed=20261226, cpu="1516-3")
+    assert len(bounded) > 60 * 20
+    assert max(bounded) <= 0.25e-3, max(bounded)
+    assert max(one_call) > 0.5e-3
 
 
 @pytest.mark.slow   # one C build of the OTG
@@ -38,7 +47,7 @@ def test_the_bounded_mode_is_bit_identical_on_both_backends():
     rng = random.Random(20261225)
     for index in range(60):
         case = parity_multi.draw(rng, parity_multi.category_of(index))
-        stages, retarget = rng.choice(parity_bounded.STAGES), rng.randrange(1, 120)
+        stages, retarget = rng.choice(parity_bounded.STAGES), rng.randrange(1, 240)
         traces = []
         for raw, fb in zip(raws, fbs):
             parity_multi.write_scl_input(raw.input, case)
@@ -46,7 +55,7 @@ def test_the_bounded_mode_is_bit_identical_on_both_backends():
             fb.run()
             raw.enable, raw.cycleTime, raw.stagesPerCycle = True, float(case["dt"]), stages
             trace = []
-            for call in range(160):
+            for call in range(400):   # a calculation of 4 DoFs takes up to 157 calls
                 if call == retarget:
                     raw.input.targetPosition[0] = raw.input.targetPosition[0] + 1.0
                 fb.run()

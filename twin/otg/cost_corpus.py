@@ -82,10 +82,11 @@ def corpus_cases(dofs: int, cases: int, seed: int) -> list[CorpusCase]:
 
 
 def run_corpus(dofs: int, cases: int, seed: int, scl_paths: tuple[str, ...] | None = None,
-               stages_per_cycle: int = 0) -> list[CountedCall]:
+               stages_per_cycle: int = 0, position_window: float | None = None) -> list[CountedCall]:
     """Counted calls of the corpus: per case the calls of the first calculation, for "retarget" cases those of
     the calculation that retargets after its cycles of motion, and one steady call. A calculation is one call,
-    or with `stages_per_cycle` > 0 (the FB's bounded-cost mode) every call from its start to its takeover."""
+    or with `stages_per_cycle` > 0 (the FB's bounded-cost mode) every call from its start to its takeover.
+    `position_window` [m] switches the position limits on, at -window .. +window for every DoF."""
     otg = SclRuckig(dofs, CYCLE_TIME, scl_paths=scl_paths, instrument=True, stages_per_cycle=stages_per_cycle)
     out = OutputParameter(dofs)
     calls: list[CountedCall] = []
@@ -102,6 +103,8 @@ def run_corpus(dofs: int, cases: int, seed: int, scl_paths: tuple[str, ...] | No
 
     for index, case in enumerate(corpus_cases(dofs, cases, seed)):
         inp = case.input
+        if position_window is not None:
+            inp.min_position, inp.max_position = [-position_window] * dofs, [position_window] * dofs
         otg.reset()
         calculation(case.kind, index)
         if case.retarget_cycles:
