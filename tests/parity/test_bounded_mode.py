@@ -25,7 +25,7 @@ def test_bounded_calculations_take_over_with_ruckigs_plan_from_the_takeover_stat
     assert {o.scenario for o in outcomes if o.followed} == set(parity_bounded.SCENARIOS)
     assert stats["error"] > 0 and stats["followed calls"] > 20 * CASES
     latencies = {o.latency for o in outcomes if o.takeover}
-    assert 1 in latencies and max(latencies) == 43 * 4 + 5
+    assert 1 in latencies and max(latencies) == 45 * 4 + 5
 
 
 def test_every_stage_fits_a_quarter_millisecond_on_a_1516_3_over_the_parity_categories():
@@ -55,7 +55,7 @@ def test_the_bounded_mode_is_bit_identical_on_both_backends():
             fb.run()
             raw.enable, raw.cycleTime, raw.stagesPerCycle = True, float(case["dt"]), stages
             trace = []
-            for call in range(400):   # a calculation of 4 DoFs takes up to 177 calls
+            for call in range(400):   # a calculation of 4 DoFs takes up to 185 calls
                 if call == retarget:
                     raw.input.targetPosition[0] = raw.input.targetPosition[0] + 1.0
                 fb.run()
