@@ -1,6 +1,6 @@
 """Parity fuzzing of the SCL OTG against ruckig on any number of random cases.
 
-    .venv/bin/python benchmark/parity_fuzz.py --cases 100000 [--kind step1|step2|both|multi|states|bounded|all]
+    .venv/bin/python benchmark/parity_fuzz.py --cases 100000 [--kind step1|step2|both|multi|states|bounded|bounded-cost|all]
         [--seed 1] [--backend python|c]
 
 step1/step2: single-DoF cases (parity_harness.py). multi: 1-4 DoFs over all categories of issue 4
@@ -8,7 +8,8 @@ step1/step2: single-DoF cases (parity_harness.py). multi: 1-4 DoFs over all cate
 draws with seed S + i), reported per category. states: the trajectory-state pool (--cases
 states, 5 per reference trajectory; --libm-cbrt swaps the C library's cube root into the generated code
 as a diagnostic). bounded: the bounded-cost mode against ruckig's delayed plan (parity_bounded.py; not part of
-"all"). Prints cases, failures on either side, duration mismatches, identical-family share,
+"all"). bounded-cost: the estimated CPU 1516-3 time of every call of that mode at one stage per call (exit code 1
+above 0.25 ms; not part of "all"). Prints cases, failures on either side, duration mismatches, identical-family share,
 cases per second, and the first failing inputs (repr, reproducible). Exit code 1 when any case fails.
 """
 
@@ -77,10 +78,27 @@ def _bounded(args) -> bool:
     return bool(stats["failures"])
 
 
+def _bounded_cost(args) -> bool:
+    """Estimated time on a CPU 1516-3 of every call of bounded calculations at one stage per call (the Python
+    backend's instrumented run); fails when a call exceeds 0.25 ms."""
+    start = time.perf_counter()
+    bounded, one_call = parity_bounded.call_costs(args.cases, args.seed, "1516-3")
+    elapsed = time.perf_counter() - start
+    over = sum(t > BUDGET for t in bounded)
+    print(f"bounded-cost: {args.cases} calculations at 1 stage per call, {len(bounded)} calls, worst "
+          f"{max(bounded) * 1e3:.3f} ms on a CPU 1516-3 ({over} above {BUDGET * 1e3:.2f} ms); one-call FB worst "
+          f"{max(one_call) * 1e3:.3f} ms ({elapsed:.1f} s)")
+    return over > 0
+
+
+BUDGET = 0.25e-3  # [s] per call on a CPU 1516-3, the goal of the bounded-cost mode
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=10_000, help="cases per kind")
-    parser.add_argument("--kind", choices=("step1", "step2", "both", "multi", "states", "bounded", "all"), default="both")
+    parser.add_argument("--kind", choices=("step1", "step2", "both", "multi", "states", "bounded", "bounded-cost", "all"),
+                        default="both")
     parser.add_argument("--libm-cbrt", action="store_true", help="multi/states: C library cbrt in the SCL (diagnostic)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--backend", choices=("python", "c"), default="python", help="the transpiler's backend")
@@ -93,6 +111,8 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.kind == "bounded":
         return 1 if _bounded(args) else 0
+    if args.kind == "bounded-cost":
+        return 1 if _bounded_cost(args) else 0
     failed = False
     if args.kind in ("multi", "states", "all"):
         if args.kind in ("multi", "all"):

@@ -123,7 +123,8 @@ def test_bundle_orders_types_then_callees_and_behaves_as_the_sources(tmp_path):
     program = load_program(*product)
     assert sorted(position) == sorted(n.lower() for n in [*program.blocks, *program._c.udts, *program._c.dbs])
     assert "ruckigbench" not in position and "RuckigBench" in bundle(str(SCL), bench=True)[1]
-    assert names[:9] == [n for n in names if n.startswith("type")]
+    types = [n for n in names if n.startswith("type")]
+    assert len(types) == len(program._c.udts) and names[:len(types)] == types   # the UDTs first
     assert position["ruckigcalculate"] < position["ruckigotg"]   # the --tia check below checks every pair
     out = tmp_path / "Ruckig.scl"
     out.write_text(text)
