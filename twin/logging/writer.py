@@ -14,6 +14,7 @@ import os
 import signal
 import threading
 import weakref
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -251,21 +252,12 @@ class McapRecorder:
         outputs = encoder.encode_output(record)
         axes = encoder.encode_axes(record)
         transforms = self._encode_transforms(stamp, record.index, data)
-        session = self._session
-        session.busy = True  # a cycle is logged on every channel or on none
-        try:
+        with self._whole_cycles(1):  # a cycle is logged on every channel or on none
             self._input.log(inputs, stamp)
             self._output.log(outputs, stamp)
             self._axes.log(axes, stamp)
             self._tf.log(transforms, stamp)
-            session.cycles += 1
-        finally:
-            session.busy = False
-        if session.interrupted:
-            session.interrupted = False
-            raise KeyboardInterrupt
-        if session.server is not None:
-            session.server.broadcast_time(stamp)
+        self._after_cycles(stamp)
 
     def cycles(self, batch: CycleBatch) -> None:
         """The batch's cycles not logged yet, channel by channel; a Ctrl-C meanwhile is held until
@@ -275,8 +267,7 @@ class McapRecorder:
         n = len(batch.rows)
         if not n:
             return
-        session.busy = True
-        try:
+        with self._whole_cycles(n):
             stamps, messages = self._batch_encoder.encode(batch)
             messages.append(self._batch_transforms(stamps, batch.xpos, batch.xquat))
             times = stamps.tolist()
@@ -284,14 +275,27 @@ class McapRecorder:
                 log, size, blob = channel.log, raw.shape[1], raw.tobytes()
                 for offset, stamp in zip(range(0, n * size, size), times):
                     log(blob[offset: offset + size], stamp)
+        self._after_cycles(times[-1])
+
+    @contextmanager
+    def _whole_cycles(self, n: int):
+        """Log `n` cycles with a Ctrl-C held until they are on every channel (counted when they are)."""
+        session = self._session
+        session.busy = True
+        try:
+            yield
             session.cycles += n
         finally:
             session.busy = False
+
+    def _after_cycles(self, stamp: int) -> None:
+        """Raise the Ctrl-C held meanwhile; tell the live view the log time."""
+        session = self._session
         if session.interrupted:
             session.interrupted = False
             raise KeyboardInterrupt
         if session.server is not None:
-            session.server.broadcast_time(times[-1])
+            session.server.broadcast_time(stamp)
 
     def event(self, time: float, level: str, message: str) -> None:
         if level not in LOG_LEVELS:
