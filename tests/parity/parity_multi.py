@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import parity_harness
 import ruckig
 from parity_harness import LIMITS, SclCalculator, ruckig_class, scl_class
-from parity_validator import Limits, Pieces, state_at, validate
+from parity_validator import A_TOL, P_TOL, V_TOL, Limits, Pieces, integrate, state_at, validate
 
 INF = math.inf
 TOL = 1e-9
@@ -245,14 +245,43 @@ def dof_sync(case: dict, d: int) -> int:
     return case["sync"] if case["per_dof_sync"] is None else case["per_dof_sync"][d]
 
 
-def pieces_of(prof, dof_order: int) -> Pieces:
+def played_durations(t, dof_order: int, velocity: bool, uddu: bool) -> list[float]:
+    """The seven segment durations a profile plays. Ruckig's profile checks (profile.hpp) time a second- or
+    first-order velocity-interface profile by t[1] alone and a first-order UDDU position profile by t[3] alone
+    (their t_sum), whatever the other entries hold: phase synchronization copies all seven durations of the
+    limiting DoF into them."""
+    if dof_order < 3 and velocity:
+        played = 1
+    elif dof_order == 1 and uddu:
+        played = 3
+    else:
+        return list(t)
+    return [x if i == played else 0.0 for i, x in enumerate(t)]
+
+
+def pieces_of(prof, dof_order: int, velocity: bool) -> Pieces:
     """A profile (the generated object: arrays are lists, brake t/j/a have 2, t/j 7, p/v/a 8 entries) as
-    plain numbers, copied."""
+    plain numbers, copied, with the segment durations it plays."""
     brake = prof.brake
     braking = brake.duration > 0.0
-    return Pieces(list(brake.t) if braking else [0.0, 0.0], list(brake.j), list(prof.t), list(prof.j),
+    t = played_durations(prof.t, dof_order, velocity, prof.controlSigns == 0)
+    return Pieces(list(brake.t) if braking else [0.0, 0.0], list(brake.j), t, list(prof.j),
                   list(prof.p), list(prof.v), list(prof.a), (brake.duration if braking else 0.0) + prof.tSum[6],
                   brake_a=list(brake.a) if dof_order < 3 and braking else None)
+
+
+def holds_target(case: dict, d: int, prof, after: float) -> bool:
+    """The profile's final state, continued with constant acceleration (Ruckig's sampling past a profile's
+    end) for `after` seconds, still meets DoF d's target: position (position interface), velocity (second
+    and third order) and acceleration (third order), within the validator's tolerances."""
+    p, v, a = integrate(after, prof.p[7], prof.v[7], prof.a[7], 0.0)
+    o = order(case, d)
+    wanted = [(p, case["pf"][d], P_TOL)] if dof_interface(case, d) == 0 else []
+    if o >= 2:
+        wanted.append((v, case["vf"][d], V_TOL))
+    if o == 3:
+        wanted.append((a, case["af"][d], A_TOL))
+    return all(abs(x - y) <= tol * max(1.0, abs(y)) for x, y, tol in wanted)
 
 
 @dataclass
@@ -313,7 +342,7 @@ def compare(calc: MultiCalculator, case: dict, rng: random.Random) -> Outcome:
             a_min = case["a_min"][d] if case["a_min"] is not None else -case["a_max"][d]
             lim = Limits(INF if velocity else case["v_max"][d], -INF if velocity else v_min, case["a_max"][d], a_min,
                          case["j_max"][d])
-            pieces[d] = pieces_of(scl.profiles[d], o)
+            pieces[d] = pieces_of(scl.profiles[d], o, velocity)
             verdict = validate((case["p0"][d], case["v0"][d], case["a0"][d]), (case["pf"][d], case["vf"][d], case["af"][d]),
                                lim, pieces[d], order=o, position_target=not velocity)
             if not verdict.ok:
@@ -338,10 +367,17 @@ def compare(calc: MultiCalculator, case: dict, rng: random.Random) -> Outcome:
     ends = {}
     for d in enabled:
         ref_prof = traj.profiles[0][d]
-        ref_end = ref_prof.brake.duration + math.fsum(ref_prof.t)
+        played = played_durations(ref_prof.t, order(case, d), dof_interface(case, d) == 1, str(ref_prof).endswith("_UDDU"))
+        ref_end = ref_prof.brake.duration + math.fsum(played)
         ends[d] = (scl.profiles[d].brake.duration if scl.profiles[d].brake.duration > 0.0 else 0.0) + scl.profiles[d].tSum[6]
         if not _close(ref_end, ends[d]):
             bad.append(f"DoF {d} ends at {ends[d]!r}, ruckig's at {ref_end!r}")
+        # A lower-order phase DoF plays only some of the limiting DoF's segment times it copied; it must
+        # still meet its target when they are over.
+        unplayed = math.fsum(scl.profiles[d].t) - math.fsum(pieces[d].t)
+        if unplayed > 0.0 and not holds_target(case, d, scl.profiles[d], unplayed):
+            bad.append(f"DoF {d} plays {ends[d]!r} s of its copied segment times and misses its target "
+                       f"{unplayed!r} s later, at their end")
     if not case["discrete"]:
         for d in enabled:
             s = dof_sync(case, d)
