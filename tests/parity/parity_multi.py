@@ -3,8 +3,9 @@ Ruckig's own test suite (test/test_target.cpp) plus the interface options of iss
 
 A case is a plain dict (lists per DoF, repr-reproducible). Per case: same result class (the SCL may only
 succeed alone with a valid trajectory), duration within 1e-9 * max(1, T), every enabled DoF independently
-valid for its order and interface, each DoF ends where ruckig's does, synchronized DoFs end together,
-independentMinDurations agree, samples agree when every DoF chose ruckig's profile family, and Phase-
+valid for its order and interface, each DoF ends where ruckig's does (both by the segment times their
+profiles play), a DoF playing only part of its copied phase times still meets its target at their end,
+synchronized DoFs end together, independentMinDurations agree, samples agree when every DoF chose ruckig's profile family, and Phase-
 synchronized DoFs are collinear at every sample when both sides phase-synchronized a collinear input.
 """
 
