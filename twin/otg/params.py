@@ -55,8 +55,6 @@ class LengthError(ValueError):
 class ListMemory:
     """Arrays of the Python backend (flat lists): the first `n` entries are the DoFs."""
 
-    direct = False  # whether a list of n numbers may be written as it is (no conversion to float)
-
     def __init__(self, n: int, unpack: Callable[[Any, int], list] = lambda array, n: array[:n]):
         self.n = n
         self.unpack = unpack  # unpack(array, n): the first n entries as a new list
@@ -89,8 +87,6 @@ class CMemory(ListMemory):
     """Arrays of the C backend (cdata): cffi converts and checks the values on writing (a list of the wrong
     length writes nothing; an entry that is no number raises after the entries before it were written)."""
 
-    direct = True
-
     def __init__(self, n: int, program):
         super().__init__(n, program.unpack)
         self.program = program
@@ -115,13 +111,6 @@ def _vector(name: str) -> property:
         return self._unpack(self._arrays[m], self.degrees_of_freedom)
 
     def fset(self, values):
-        if self._direct:   # the hot path (C memory, n numbers): one write, cffi converts
-            try:
-                if len(values) == self.degrees_of_freedom:
-                    self._arrays[m][0:self.degrees_of_freedom] = values
-                    return
-            except TypeError:
-                pass
         self._memory.put(self._arrays[m], values, name)   # converted and checked (or the error named)
     return property(fget, fset, doc=f"{name} (typeRuckigInput.{m})")
 
@@ -226,7 +215,7 @@ class SclInput:
     def __init__(self, raw, memory: ListMemory):
         self._owner = raw  # keeps the instance alive while its arrays are used
         self._raw = raw.input
-        self._memory, self._unpack, self._direct = memory, memory.unpack, memory.direct
+        self._memory, self._unpack = memory, memory.unpack
         self.degrees_of_freedom = memory.n
         arrays = [member(n) for n in INPUT_VECTORS + INPUT_OPTIONAL_VECTORS + tuple(INPUT_OPTIONAL_ENUM_VECTORS)]
         self._arrays = {m: getattr(self._raw, m) for m in arrays + ["disabled"]}
@@ -313,6 +302,12 @@ class SclTrajectory:
 class SclOutput:
     """`ruckig.OutputParameter`'s fields over the `output` of one RuckigOtg instance (see the module)."""
 
+    # OUTPUT_VECTORS, properties set below the class
+    new_position: list[float]
+    new_velocity: list[float]
+    new_acceleration: list[float]
+    new_jerk: list[float]
+
     def __init__(self, raw, memory: ListMemory, inp: SclInput):
         self._owner, self._o, self._unpack, self._input = raw, raw.output, memory.unpack, inp
         self.degrees_of_freedom = memory.n
@@ -320,22 +315,6 @@ class SclOutput:
         o, state = raw.output, [member(n) for n in ("current_position", "current_velocity", "current_acceleration")]
         self._vectors = tuple(getattr(o, member(n)) for n in OUTPUT_VECTORS)
         self._pass = memory.copier([inp._arrays[m] for m in state], list(self._vectors[:3]))
-
-    @property
-    def new_position(self) -> list[float]:
-        return self._unpack(self._vectors[0], self.degrees_of_freedom)
-
-    @property
-    def new_velocity(self) -> list[float]:
-        return self._unpack(self._vectors[1], self.degrees_of_freedom)
-
-    @property
-    def new_acceleration(self) -> list[float]:
-        return self._unpack(self._vectors[2], self.degrees_of_freedom)
-
-    @property
-    def new_jerk(self) -> list[float]:
-        return self._unpack(self._vectors[3], self.degrees_of_freedom)
 
     @property
     def time(self) -> float:
@@ -370,3 +349,15 @@ class SclOutput:
             self._pass()
         else:
             pass_to_input(self, inp)
+
+
+def _setpoint(k: int, name: str) -> property:
+    """The k-th setpoint vector of the FB's output (a new list)."""
+
+    def fget(self) -> list[float]:
+        return self._unpack(self._vectors[k], self.degrees_of_freedom)
+    return property(fget, doc=f"{name} (typeRuckigOutput.{member(name)})")
+
+
+for _k, _name in enumerate(OUTPUT_VECTORS):
+    setattr(SclOutput, _name, _setpoint(_k, _name))
