@@ -68,6 +68,9 @@ def _multi(args, states: bool) -> bool:
     return bool(total.failures)
 
 
+BUDGET = 0.25e-3  # [s] per call on a CPU 1516-3, the goal of the bounded-cost mode
+
+
 def _bounded(args) -> bool:
     start = time.perf_counter()
     outcomes, stats = parity_bounded.run(parity_bounded.BoundedRunner(backend=args.backend), args.cases, args.seed)
@@ -89,9 +92,6 @@ def _bounded_cost(args) -> bool:
           f"{max(bounded) * 1e3:.3f} ms on a CPU 1516-3 ({over} above {BUDGET * 1e3:.2f} ms); one-call FB worst "
           f"{max(one_call) * 1e3:.3f} ms ({elapsed:.1f} s)")
     return over > 0
-
-
-BUDGET = 0.25e-3  # [s] per call on a CPU 1516-3, the goal of the bounded-cost mode
 
 
 def main(argv: list[str] | None = None) -> int:
