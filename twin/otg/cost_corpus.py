@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import ruckig
 
+from .contract import input_to_dict
 from .scl_ruckig import OutputParameter, SclRuckig
 
 KINDS = ("retarget", "brake", "minimum-duration", "phase", "time-if-necessary", "none", "velocity", "rest")
@@ -24,6 +25,7 @@ class CountedCall:
     counts: dict[str, int] = field(default_factory=dict)
     case: int = 0      # index of the corpus case
     calculation: int = -1  # serial number of the calculation the call belongs to (-1: none)
+    input: dict | None = None  # the input of a calculation's first call (contract.input_to_dict)
 
 
 def _limits(rng: random.Random, inp: ruckig.InputParameter, n: int) -> None:
@@ -94,8 +96,9 @@ def run_corpus(dofs: int, cases: int, seed: int, scl_paths: tuple[str, ...] | No
 
     def calculation(kind: str, index: int) -> None:
         serial = next(serials)
+        start = input_to_dict(inp)
         otg.update(inp, out)
-        calls.append(CountedCall(kind, True, otg.last_counts, index, serial))
+        calls.append(CountedCall(kind, True, otg.last_counts, index, serial, start))
         while out.calculating:
             out.pass_to_input(inp)
             otg.update(inp, out)
