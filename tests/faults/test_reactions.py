@@ -54,6 +54,21 @@ def test_category1_stops_within_the_configured_time_and_distance_without_a_limit
     assert np.abs(r.actual[k:, z] - r.actual[k, z]).max() < 2e-5  # 20 µm: the brake's slow creep only
 
 
+def test_an_ss1_time_shorter_than_the_controlled_stop_takes_the_torque_off_while_the_axes_still_move(category1):
+    """Safe stop 1 with a time (`monitoring.ss1_time`): safe torque off that long after the E-stop, at the cycle it runs
+    out, even though the controlled stop (0.12 s here) is not over; the brakes then stop the axes."""
+    ss1 = 0.05  # [s]
+    r = run_scenario(ESTOP, otg="ruckig", overrides={"monitoring.ss1_time": ss1})
+    t0 = r.faults.estop[0]
+    assert all(0 <= t - (t0 + ss1) < r.cycle_time + 1e-9 for t in r.faults.torque_off.values()), r.faults.torque_off
+    k = int(round(r.faults.torque_off["x"] / r.cycle_time)) - 1
+    assert abs(r.setpoint[k, 1, 0]) > 0.1   # X was still braking under the OTG
+    assert min(category1.faults.torque_off.values()) - t0 > 2 * ss1   # without the timer: after the stop
+    delay = load_scenario(ESTOP).scenario.monitoring.brake_delay
+    assert all(r.faults.brake[d] - r.faults.torque_off[d] == pytest.approx(delay, abs=1e-9) for d in r.drive_names)
+    assert _check(r, "stop_reaction").passed
+
+
 def test_category0_takes_the_torque_off_within_a_cycle_and_the_brake_holds_z_after_its_drop(category0):
     r = category0
     t0 = r.faults.estop[0]

@@ -52,3 +52,33 @@ def test_a_program_fault_needs_a_time_and_an_estop_input():
     with pytest.raises(twin.ScenarioError, match="map an FB input to input.estop"):
         twin.load_scenario(PROGRAM, {"faults": [{"at": 1.0, "estop": {"category": 1}}], "plc.io.inputs.estop": "input.part_present",
                                      "plc.inputs": [{"at": 0.0, "set": {"part_present": True}}]})
+
+
+def _torque_off_times(r) -> dict[str, float]:
+    """The time [s] each drive's torque went off, from the run's events."""
+    out: dict[str, float] = {}
+    for t, _, m in r.events:
+        if m.startswith("drive ") and m.endswith(": torque off"):
+            out.setdefault(m.split()[1].rstrip(":"), t)
+    return out
+
+
+def test_a_category_1_estop_with_an_ss1_time_takes_the_torque_off_after_it_whatever_the_program_does():
+    """ExPickPlace requests no brake: without an SS1 timer its category 1 stop keeps the torque on (as category 2);
+    with `monitoring.ss1_time` the safety function takes it off that long after the E-stop, at the cycle it runs out,
+    and the holding brakes close `brake_delay` later; the program's own stop was done by then."""
+    kept = _run({"estop": {"category": 1}})
+    assert _torque_off_times(kept) == {}
+    ss1 = 0.3  # [s]
+    r = _run({"estop": {"category": 1}}, **{"monitoring.ss1_time": ss1})
+    off = _torque_off_times(r)
+    drives = {m.split()[1].rstrip(":") for _, _, m in kept.events if m.startswith("drive ")} | set(off)
+    assert off and set(off) == drives
+    cycle = float(r.time[1] - r.time[0])
+    first_estop = min(t for t, _, m in r.events if "E-stop" in m)
+    assert all(first_estop + ss1 - 1e-9 <= t < first_estop + ss1 + cycle + 1e-9 for t in off.values()), off
+    assert any(m.startswith("safety: SS1 time 0.3 s over") for _, _, m in r.events)
+    assert _stops_by_itself(r) < min(off.values())
+    # until the timer ran out the run is the one without it
+    before = r.time < min(off.values())
+    assert np.array_equal(r.setpoint[before], kept.setpoint[before])

@@ -40,7 +40,7 @@ class FaultBench:
         base = [float(abs(plant.model.actuator_forcerange[i]).max()) for i in plant.actuator_ids]
         brake = [monitoring.brake_force.get(name, b) for name, b in zip(names, base)]
         self.stage = PowerStage(plant.model, plant.actuator_ids, brake, monitoring.brake_delay, native)
-        self.gate = PowerGate(self.stage, list(s.faults), names, log, self.record)
+        self.gate = PowerGate(self.stage, list(s.faults), names, log, self.record, monitoring.ss1_time)
         self.monitor = DriveMonitor(list(s.faults), names, drive_axis, monitoring.following_error,
                                     s.cycle_time, log, self.record)
         self.reaction = FaultReaction(s, drive_axis, self.timeline.estop, self.monitor.status, log, self.record)

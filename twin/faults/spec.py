@@ -106,6 +106,9 @@ class Monitoring(_Strict):
     following_error: FollowingErrorMonitor = FollowingErrorMonitor()
     brake_delay: NonNegativeFloat = 0.02  # [s] from torque off until the holding brake holds
     brake_force: dict[str, PositiveFloat] = {}  # [N] holding force per drive; default its force limit
+    # [s] safe stop 1 (SS1-t, the drives' or the safety relay's timer): safe torque off this long after a
+    # category 1 E-stop, whatever the PLC program does; None: no timer, the program's brake request ends the stop
+    ss1_time: PositiveFloat | None = None
 
 
 def problems(scenario, machine_payloads: bool):
