@@ -185,38 +185,53 @@ def run(runner: BoundedRunner, cases: int, seed: int) -> tuple[list[BoundedOutco
     return outcomes, stats
 
 
+class CostedFB:
+    """The instrumented RuckigOtg (Python backend, every executed SCL line counted) for estimated call times."""
+
+    def __init__(self, cpu: str):
+        from twin.resources import scl_sources
+        from twin.transpiler.cost import instrumented_program
+
+        self.cpu = cpu
+        self.ip = instrumented_program(*map(str, scl_sources()))
+        self.fb = self.ip.program.instance("RuckigOtg")
+
+    def _counted(self) -> float:
+        from twin.transpiler.cost import estimate_seconds
+
+        with self.ip.counting():
+            self.fb.run()
+        return estimate_seconds(self.ip.last_counts, self.cpu)
+
+    def calculation(self, case: dict, stages: int, until: int | None = None) -> list[float]:
+        """Estimated times [s] of the calls of one calculation of `case` from a reset FB: the one call
+        (stages 0) or, at `stages` per call, every call from the start to the takeover with the setpoints
+        fed back (to call `until` only: its counts are then the instrumented program's last ones)."""
+        raw, n = self.fb.raw, case["n"]
+        write_scl_input(raw.input, case)
+        raw.enable, raw.reset = False, False
+        self.fb.run()
+        raw.enable, raw.cycleTime, raw.stagesPerCycle = True, float(case["dt"]), stages
+        times = [self._counted()]
+        while raw.calculating and (until is None or len(times) <= until):
+            raw.input.currentPosition[0:n] = raw.output.newPosition[0:n]
+            raw.input.currentVelocity[0:n] = raw.output.newVelocity[0:n]
+            raw.input.currentAcceleration[0:n] = raw.output.newAcceleration[0:n]
+            times.append(self._counted())
+        return times
+
+
 def call_costs(cases: int, seed: int, cpu: str) -> tuple[list[float], list[float]]:
     """Estimated execution times [s] on `cpu` (twin.transpiler.cost) of every call of a bounded calculation at one
     stage per call, from the start to the takeover, with the setpoints fed back; and of the one-call FB's
     calculating call; over `cases` seeded cases of parity_multi's categories."""
-    from twin.resources import scl_sources
-    from twin.transpiler.cost import estimate_seconds, instrumented_program
-
-    ip = instrumented_program(*map(str, scl_sources()))
-    fb = ip.program.instance("RuckigOtg")
-    raw = fb.raw
-
-    def counted() -> float:
-        with ip.counting():
-            fb.run()
-        return estimate_seconds(ip.last_counts, cpu)
-
+    costed = CostedFB(cpu)
     rng = random.Random(seed)
     bounded, one_call = [], []
     for index in range(cases):
         case = parity_multi.draw(rng, parity_multi.category_of(index))
-        n = case["n"]
-        for stages in (0, 1):
-            write_scl_input(raw.input, case)
-            raw.enable, raw.reset = False, False
-            fb.run()
-            raw.enable, raw.cycleTime, raw.stagesPerCycle = True, float(case["dt"]), stages
-            (bounded if stages else one_call).append(counted())
-            while raw.calculating:
-                raw.input.currentPosition[0:n] = raw.output.newPosition[0:n]
-                raw.input.currentVelocity[0:n] = raw.output.newVelocity[0:n]
-                raw.input.currentAcceleration[0:n] = raw.output.newAcceleration[0:n]
-                bounded.append(counted())
+        one_call += costed.calculation(case, 0)[:1]
+        bounded += costed.calculation(case, 1)
     return bounded, one_call
 
 

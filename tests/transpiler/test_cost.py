@@ -120,6 +120,17 @@ def test_fb_calls_copy_structured_inputs_and_struct_assignments(counted):
     assert c["fixed"] == 2 * 4 + 1   # F's FOR header 4 times and #count += 1
 
 
+def test_block_seconds_split_the_last_call_by_the_block_each_line_is_in(counted):
+    top = counted.program.instance("Top")
+    with counted.counting():
+        top.run()
+    blocks = counted.block_seconds("1516-3")
+    assert set(blocks) == {"Top", "B", "F"}
+    assert sum(blocks.values()) == pytest.approx(estimate_seconds(counted.last_counts, "1516-3"))
+    # F's loop over 3 elements costs more than B's three assignments; the order is costliest first
+    assert list(blocks) == sorted(blocks, key=lambda name: -blocks[name]) and blocks["F"] > blocks["B"]
+
+
 def test_the_counting_program_computes_as_the_optimized_one(counted, tmp_path):
     (tmp_path / "f.scl").write_text(textwrap.dedent(SOURCE).lstrip("\n"))
     fast = load_program(str(tmp_path)).function("F")

@@ -13,6 +13,7 @@ from types import FrameType
 from ..codegen import generate
 from ..errors import SclError, combine
 from ..program import Compiled, Program, _python_code, analyse, collect_files
+from ..walk import walk_stmts
 from .opcount import CLASSES, line_costs
 
 
@@ -32,6 +33,7 @@ class InstrumentedProgram:
         self._line_costs = [costs[tuple(k)] for k in keys]
         self._hits = [0] * len(keys)   # of the last (or running) counted block
         self.last_counts: Counter = Counter()
+        self._blocks: dict | None = None   # (path, line) -> the block the line is in, made on first use
 
     @contextmanager
     def counting(self):
@@ -79,6 +81,27 @@ class InstrumentedProgram:
     def line_hits(self) -> dict:
         """{(path, line): executions} of the last counted block, for finding where the operations are spent."""
         return {tuple(k): n for k, n in zip(self._keys, self._hits) if n}
+
+    def block_seconds(self, cpu: str) -> dict[str, float]:
+        """{SCL block: estimated time [s] on `cpu` of its own lines} of the last counted block, costliest first."""
+        from .timing import estimate_seconds
+
+        if self._blocks is None:   # a block's code is the lines from its first to its last statement
+            spans = []
+            for block in self.checked.code.values():
+                lines = [s.loc.line for s in walk_stmts(block.body)]
+                if lines:
+                    spans.append((block.body[0].loc.path, min(lines), max(lines), block.name))
+            self._blocks = {tuple(k): next((name for path, lo, hi, name in spans if path == k[0] and lo <= k[1] <= hi),
+                                           "?") for k in self._keys}
+        counts: dict[str, Counter] = {}
+        for n, key, cost in zip(self._hits, self._keys, self._line_costs):
+            if n:
+                total = counts.setdefault(self._blocks[tuple(key)], Counter())
+                for k, v in cost.items():
+                    total[k] += n * v
+        seconds = {name: estimate_seconds(c, cpu) for name, c in counts.items()}
+        return dict(sorted(seconds.items(), key=lambda item: -item[1]))
 
 
 _COMPILED: dict[str, tuple] = {}   # key of the inputs -> (Compiled, line costs, checked program)
