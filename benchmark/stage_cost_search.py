@@ -2,9 +2,9 @@
 
 Random corpora sample the inputs evenly; the cost of a stage peaks in corners (long root searches, many
 candidate profiles). This search asks optuna for the inputs — per DoF the current and target state and the
-limits over wide log/linear ranges, the synchronization and the cycle time — that maximise the estimated time
-of the most expensive call of one bounded calculation at one stage per call on `--cpu`, with the setpoints fed
-back (tests/parity/parity_bounded.CostedFB). It prints the worst calls found, with the stage and the blocks
+limits over wide log/linear ranges; the synchronization, discrete durations, position limits, the cycle time —
+that maximise the estimated time of the most expensive call of one bounded calculation at one stage per call
+on `--cpu`, with the setpoints fed back (tests/parity/parity_bounded.CostedFB). It prints the worst calls found, with the stage and the blocks
 that cost most, and exits 1 when a call exceeds `--budget`.
 
     benchmark/stage_cost_search.py [--trials 300] [--seed 0] [--cpu 1516-3] [--budget 0.25e-3]
@@ -33,7 +33,10 @@ def _case(trial: optuna.Trial) -> dict:
     case: dict = {"category": "search", "n": DOFS, "per_dof_sync": None, "interface": 0, "per_dof_interface": None,
                   "enabled": [True] * DOFS, "minimum_duration": None, "discrete": False, "v_min": None, "a_min": None}
     case["dt"] = trial.suggest_categorical("dt", [0.001, 0.004])
-    case["sync"] = trial.suggest_categorical("sync", [0, 2])   # Time, Phase
+    case["sync"] = trial.suggest_categorical("sync", [0, 1, 2])   # Time, TimeIfNecessary, Phase
+    case["discrete"] = trial.suggest_categorical("discrete", [False, True])
+    if trial.suggest_categorical("limits", [False, True]):   # a position window beyond every state
+        case["position_window"] = trial.suggest_float("window", 10.0, 100.0)
     for key in ("p0", "v0", "a0", "pf", "vf", "af", "v_max", "a_max", "j_max"):
         case[key] = []
     for d in range(DOFS):

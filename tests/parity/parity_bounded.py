@@ -206,9 +206,15 @@ class CostedFB:
     def calculation(self, case: dict, stages: int, until: int | None = None) -> list[float]:
         """Estimated times [s] of the calls of one calculation of `case` from a reset FB: the one call
         (stages 0) or, at `stages` per call, every call from the start to the takeover with the setpoints
-        fed back (to call `until` only: its counts are then the instrumented program's last ones)."""
+        fed back (to call `until` only: its counts are then the instrumented program's last ones). A case key
+        "position_window" [m] sets the position limits to ±window on every DoF."""
         raw, n = self.fb.raw, case["n"]
         write_scl_input(raw.input, case)
+        window = case.get("position_window")
+        raw.input.usePositionLimits = window is not None
+        if window is not None:
+            raw.input.minPosition[0:n] = [-float(window)] * n
+            raw.input.maxPosition[0:n] = [float(window)] * n
         raw.enable, raw.reset = False, False
         self.fb.run()
         raw.enable, raw.cycleTime, raw.stagesPerCycle = True, float(case["dt"]), stages
