@@ -58,6 +58,22 @@ def test_the_layout_written_for_a_log(tmp_path, capsys):
     _check_paths(layout, 2, 2)
 
 
+def test_a_program_with_digital_io_gets_a_state_transitions_panel_of_it():
+    from twin.logging.channels import IO_SCHEMA_NAME, io_schema
+
+    layout = _generator().layout(["x"], 1, io=(["estop", "part_present"], ["gripper"]))
+    tabs = {tab["title"]: tab["layout"] for tab in layout["configById"]["Tab!plots"]["tabs"]}
+    assert tabs["PLC I/O"] == "StateTransitions!io"
+    paths = [p["value"] for p in layout["configById"]["StateTransitions!io"]["paths"]]
+    assert paths == ["/plc/io.inputs.estop", "/plc/io.inputs.part_present", "/plc/io.outputs.gripper"]
+    schema = json.loads(io_schema(["estop", "part_present"], ["gripper"]))
+    assert schema["title"] == IO_SCHEMA_NAME
+    for path in paths:   # each path is a boolean of the channel's schema
+        _, group, name = path.split(".")
+        assert schema["properties"][group]["properties"][name] == {"type": "boolean"}
+    assert "PLC I/O" not in {tab["title"] for tab in _generator().layout(["x"], 1)["configById"]["Tab!plots"]["tabs"]}
+
+
 def test_a_file_that_is_not_a_log_gets_a_clear_error(tmp_path, capsys):
     bad = tmp_path / "notes.mcap"
     bad.write_text("not an mcap\n")

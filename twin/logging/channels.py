@@ -5,11 +5,13 @@ JSON schemas (`twin.logging.json_cycle`): a JSON float costs ~0.5 µs to format 
 ~85 floats per four-drive cycle makes the JSON recorder two to four times as costly as the CDR one
 (benchmark/logging_overhead.py prints the ratio). Both have the same
 field paths (`/axes.axes[0].following_error`) and bit-exact values. Rare messages (the scene, log
-lines) are always JSON, with Foxglove's official JSON schemas (`twin.logging.official_schemas`).
+lines) are always JSON, with Foxglove's official JSON schemas (`twin.logging.official_schemas`); an SCL
+program's digital I/O (`/plc/io`, at each change) with a JSON schema of its names.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import struct
 from itertools import chain
@@ -31,6 +33,8 @@ TOPIC_AXES = "/axes"
 TOPIC_TF = "/tf"
 TOPIC_SCENE = "/scene"
 TOPIC_LOG = "/log"
+TOPIC_IO = "/plc/io"  # an SCL program's digital inputs and outputs, at each change
+IO_SCHEMA_NAME = "ruckig_twin.PlcDigitalIo"
 PER_CYCLE_TOPICS = (TOPIC_INPUT, TOPIC_OUTPUT, TOPIC_AXES, TOPIC_TF)
 
 RUN_METADATA = "ruckig-twin.run"  # written at start: RunInfo, versions, epoch
@@ -291,6 +295,24 @@ SCENE_SCHEMA = official_schemas.schema("SceneUpdate")
 LOG_SCHEMA_NAME = "foxglove.Log"
 LOG_LEVELS = {"debug": 1, "info": 2, "warning": 3, "error": 4}  # foxglove.LogLevel
 LOG_SCHEMA = official_schemas.schema("Log")
+
+
+def io_schema(inputs: list[str], outputs: list[str]) -> bytes:
+    """JSON schema of `/plc/io`: the timestamp and each digital input and output by name (booleans)."""
+    def booleans(names: list[str], what: str) -> dict:
+        return {"type": "object", "description": f"the program's digital {what}",
+                "properties": {n: {"type": "boolean"} for n in names}}
+
+    return json.dumps({
+        "title": IO_SCHEMA_NAME, "type": "object",
+        "properties": {
+            "timestamp": {"type": "object", "description": "end of the PLC cycle",
+                          "properties": {"sec": {"type": "integer", "minimum": 0},
+                                         "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999}}},
+            "inputs": booleans(inputs, "inputs (input.<name>)"),
+            "outputs": booleans(outputs, "outputs (output.<name>)"),
+        },
+    }).encode()
 
 
 def time_json(ns: int) -> dict[str, int]:

@@ -1,5 +1,6 @@
 """The Foxglove layout for a `ruckig-twin run --mcap` log: one position plot per drive and one
-velocity and acceleration plot per OTG DoF, as many as the log has (`ruckig-twin layout RUN.mcap`).
+velocity and acceleration plot per OTG DoF, as many as the log has (`ruckig-twin layout RUN.mcap`);
+for a run of an SCL program with digital I/O, a state-transitions panel of its inputs and outputs.
 
 The layout uses Foxglove's layout file format (Layouts → Import from file): a 3D view and the log
 on the left; tabs of plots on the right, by drive (the run's `axis_names`, in their order) and by
@@ -10,6 +11,8 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+
+from twin.logging.channels import TOPIC_IO
 
 LIMIT_COLOR = "#e03131"
 
@@ -54,9 +57,10 @@ def _grid(ids: list[str]):
     return {"direction": "column", "first": _split(ids[:half], "row"), "second": _split(ids[half:], "row")}
 
 
-def layout(drives: list[str], dofs: int, target: tuple[float, float, float] = (0.0, 0.0, 0.0), distance: float = 3.0) -> dict:
+def layout(drives: list[str], dofs: int, target: tuple[float, float, float] = (0.0, 0.0, 0.0), distance: float = 3.0,
+           io: tuple[list[str], list[str]] = ([], [])) -> dict:
     """The layout for a run with these drives (`axis_names`) and OTG DoFs; the 3D camera looks at
-    `target` [m] from `distance` [m]."""
+    `target` [m] from `distance` [m]; `io`: the names of an SCL program's digital inputs and outputs."""
     panels: dict[str, dict] = {}
     tabs = []
 
@@ -96,6 +100,13 @@ def layout(drives: list[str], dofs: int, target: tuple[float, float, float] = (0
         _series("/otg/output.otg_compute_time", "compute time [s]"),
     ], "")
     tabs.append({"title": "Effort and OTG", "layout": {"direction": "column", "first": effort, "second": otg}})
+    inputs, outputs = io
+    if inputs or outputs:
+        panels["StateTransitions!io"] = {"isSynced": True, "paths": [
+            {"value": f"{TOPIC_IO}.{group}.{name}", "label": f"{group[:-1]} {name}", "enabled": True,
+             "timestampMethod": "receiveTime"}
+            for group, names in (("inputs", inputs), ("outputs", outputs)) for name in names]}
+        tabs.append({"title": "PLC I/O", "layout": "StateTransitions!io"})
 
     panels["Tab!plots"] = {"activeTabIdx": 0, "tabs": tabs}
     panels["3D!twin"] = {
@@ -123,8 +134,9 @@ def layout(drives: list[str], dofs: int, target: tuple[float, float, float] = (0
     }
 
 
-def render(drives: list[str], dofs: int, target=(0.0, 0.0, 0.0), distance: float = 3.0) -> str:
-    return json.dumps(layout(drives, dofs, target, distance), indent=2, ensure_ascii=False) + "\n"
+def render(drives: list[str], dofs: int, target=(0.0, 0.0, 0.0), distance: float = 3.0,
+           io: tuple[list[str], list[str]] = ([], [])) -> str:
+    return json.dumps(layout(drives, dofs, target, distance, io), indent=2, ensure_ascii=False) + "\n"
 
 
 def camera(run) -> tuple[tuple[float, float, float], float]:
@@ -146,4 +158,5 @@ def write_for_log(log: Path, out: Path) -> None:
     from twin.logging import read_run
 
     run = read_run(log)
-    out.write_text(render(run.axis_names, run.dofs, *camera(run)))
+    io = (list(run.io[0]["inputs"]), list(run.io[0]["outputs"])) if run.io else ([], [])
+    out.write_text(render(run.axis_names, run.dofs, *camera(run), io=io))

@@ -24,6 +24,7 @@ from twin.logging.channels import (
     RUN_METADATA,
     TOPIC_AXES,
     TOPIC_INPUT,
+    TOPIC_IO,
     TOPIC_LOG,
     TOPIC_OUTPUT,
     TOPIC_SCENE,
@@ -66,6 +67,7 @@ class Run:
     transforms: np.ndarray  # (cycles, frames, 7): x y z qx qy qz qw
     scene: dict | None
     logs: list[dict] = field(default_factory=list)
+    io: list[dict] = field(default_factory=list)  # an SCL program's digital I/O at each change (/plc/io)
 
     @property
     def dofs(self) -> int:
@@ -191,6 +193,7 @@ def read_run(path: str | Path) -> Run:
             transforms=transforms,
             scene=json.loads(payloads[TOPIC_SCENE][0]) if payloads.get(TOPIC_SCENE) else None,
             logs=[json.loads(m) for m in payloads.get(TOPIC_LOG, [])],
+            io=[json.loads(m) for m in payloads.get(TOPIC_IO, [])],
         )
     except (KeyError, TypeError, ValueError) as exc:
         raise ForeignLog(f"{path}: a ruckig-twin log this version cannot decode ({exc})") from None

@@ -28,6 +28,7 @@ from twin.logging.channels import (
     CLOSE_METADATA,
     ENCODING_METADATA_KEY,
     EPOCH_NS,
+    IO_SCHEMA_NAME,
     LOG_LEVELS,
     LOG_SCHEMA,
     LOG_SCHEMA_NAME,
@@ -36,12 +37,14 @@ from twin.logging.channels import (
     SCENE_SCHEMA_NAME,
     TOPIC_AXES,
     TOPIC_INPUT,
+    TOPIC_IO,
     TOPIC_LOG,
     TOPIC_OUTPUT,
     TOPIC_SCENE,
     TOPIC_TF,
     BatchEncoder,
     CycleEncoder,
+    io_schema,
     log_time,
     time_json,
 )
@@ -238,6 +241,8 @@ class McapRecorder:
                                     tf_metadata).base
             self._encode_transforms = encoder.encode_transforms
         self._log = json_channel(TOPIC_LOG, LOG_SCHEMA_NAME, LOG_SCHEMA)
+        self._json_channel = json_channel
+        self._io: Any = None   # `/plc/io`, made at the first `io` call (the names are known then)
 
         scene = json.dumps(scene_update(model, data, frame_ids, time_json(EPOCH_NS))).encode()
         json_channel(TOPIC_SCENE, SCENE_SCHEMA_NAME, SCENE_SCHEMA).log(scene, log_time=EPOCH_NS)
@@ -308,6 +313,22 @@ class McapRecorder:
         try:
             self._log.log(payload, log_time=stamp)
             session.events += 1
+        finally:
+            session.busy = False
+        if session.interrupted:
+            session.interrupted = False
+            raise KeyboardInterrupt
+
+    def io(self, time: float, inputs: dict[str, bool], outputs: dict[str, bool]) -> None:
+        """An SCL program's digital inputs and outputs, on `/plc/io` (at the first cycle and each change)."""
+        session = self._session
+        session.busy = True
+        try:
+            if self._io is None:
+                self._io = self._json_channel(TOPIC_IO, IO_SCHEMA_NAME, io_schema(list(inputs), list(outputs)))
+            stamp = log_time(time)
+            message = {"timestamp": time_json(stamp), "inputs": inputs, "outputs": outputs}
+            self._io.log(json.dumps(message).encode(), log_time=stamp)
         finally:
             session.busy = False
         if session.interrupted:

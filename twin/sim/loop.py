@@ -23,7 +23,7 @@ from twin.scenario import LoadedScenario
 from twin.sim.build import build_otg, build_plant
 from twin.sim.diagram import Diagram
 from twin.sim.feedback import Feedback
-from twin.sim.observers import CycleTimeEstimate, MachineSampler, ProgressReport, RecordFeed, ResultRows
+from twin.sim.observers import CycleTimeEstimate, IoFeed, MachineSampler, ProgressReport, RecordFeed, ResultRows
 from twin.sim.physics import PhysicsTask
 from twin.sim.plc import PlcProgramSeat, SequenceProgram
 from twin.sim.plc_signals import DigitalInputs, DriveStatus
@@ -127,6 +127,10 @@ class Twin:
         if recorders:
             observers.append(RecordFeed(recorders, self.plc, self.plant, self.otg, self.drive_axis,
                                         self.scenario.cycle_time, self.data, rows))
+            digital_in = next((x.signals for x in self.plc_io if isinstance(x, DigitalInputs)), {})
+            digital_out = self.plc.digital if isinstance(self.plc, SclProgram) else {}
+            if digital_in or digital_out:
+                observers.append(IoFeed(recorders, digital_in, digital_out, self.scenario.cycle_time))
         if progress is not None:
             observers.append(ProgressReport(progress, self.plc, self.scenario.cycle_time))
         before = [x for x in self.plc_io if isinstance(x, DigitalInputs)]

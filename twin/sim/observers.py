@@ -14,8 +14,17 @@ from twin.otg.contract import OtgBackend, OtgView, static_input_fields, trajecto
 from twin.plant.machine.signals import MachineProbe
 from twin.sim.physics import PhysicsTask
 from twin.sim.plc import PlcProgramSeat
-from twin.sim.recording import BATCH_CYCLES, AxisSample, CycleBatch, CycleLayout, CycleRecord, Recorder, takes_batches
-from twin.sim.system import System
+from twin.sim.recording import (
+    BATCH_CYCLES,
+    AxisSample,
+    CycleBatch,
+    CycleLayout,
+    CycleRecord,
+    Recorder,
+    takes_batches,
+    takes_io,
+)
+from twin.sim.system import Signal, System
 
 
 class ResultRows(System):
@@ -78,6 +87,33 @@ class ResultRows(System):
             return np.zeros(0, self.dtype)
         full = b"".join(self._chunks[:-1]) + bytes(self._chunks[-1][: self._filled * self._size])
         return np.frombuffer(full, self.dtype)
+
+
+class IoFeed(System):
+    """Hands an SCL program's digital inputs and outputs to the recorders that take them (`io`): at the
+    end of the first cycle and of every cycle in which one changed, at the records' time (end of cycle)."""
+
+    name = "io_recorders"
+
+    def __init__(self, recorders: Sequence[Recorder], inputs: dict[str, Signal], outputs: dict[str, Signal],
+                 cycle_time: float):
+        super().__init__()
+        self.recorders = [r for r in recorders if takes_io(r)]
+        self.digital_in = {n: self.input(f"input.{n}", s) for n, s in inputs.items()}
+        self.digital_out = {n: self.input(f"output.{n}", s) for n, s in outputs.items()}
+        self.cycle_time = cycle_time
+        self.cycle = 0
+        self.last: tuple | None = None
+
+    def update(self, t: float) -> None:
+        self.cycle += 1
+        values = (tuple(bool(s.value) for s in self.digital_in.values()),
+                  tuple(bool(s.value) for s in self.digital_out.values()))
+        if values != self.last:
+            self.last = values
+            inputs, outputs = dict(zip(self.digital_in, values[0])), dict(zip(self.digital_out, values[1]))
+            for r in self.recorders:
+                r.io(self.cycle * self.cycle_time, inputs, outputs)  # type: ignore[attr-defined]
 
 
 class RecordFeed(System):

@@ -79,6 +79,9 @@ class Recorder(Protocol):
     def event(self, time: float, level: str, message: str) -> None:
         """`level` is one of "debug", "info", "warning", "error"."""
 
+    # optional: `io(time, inputs, outputs)` takes an SCL program's digital inputs and outputs ({name: bool})
+    # at the end of the first cycle [s] and of each cycle in which one changed (twin.sim.observers.IoFeed)
+
     def close(self) -> None:
         """Finalize; must be safe to call after a failed or interrupted run."""
 
@@ -136,6 +139,10 @@ class BatchRecorder(Recorder, Protocol):
     def cycles(self, batch: CycleBatch) -> None:
         """The batch's cycles. After an interrupt the loop may hand over again cycles the recorder
         already has: it takes each cycle index once."""
+
+
+def takes_io(recorder: Recorder) -> bool:
+    return callable(getattr(recorder, "io", None))
 
 
 def takes_batches(recorder: Recorder) -> bool:
