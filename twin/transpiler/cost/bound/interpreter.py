@@ -1,0 +1,408 @@
+"""The abstract interpreter of the cost bound: an upper bound of the operations, by class, one call of a
+block executes, for every input (docs/otg.md, "Proven bound").
+
+A path carries an environment (what is known, domain.py) and the operations it has executed (opcount.py's
+cost of each statement it runs). A statement list runs on every path; an IF or CASE runs each branch the
+known values leave possible and keeps the paths apart (up to `max_paths`, then they merge: environments
+joined, operations the class-wise maximum); a loop adds its header for every pass and one more, and the
+class-wise maximum over the paths through its body times the bound of its passes (loops.py). A call adds
+the callee's bound in the context of its arguments (the known values, memoised per block and context).
+The result is the class-wise maximum over the paths that end the block. A class-wise maximum is an upper
+bound in time on every CPU: the time of a call is a positive linear combination of its class counts
+(timing.py). Paths that leave by RETURN, EXIT or CONTINUE end with what they executed.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from ... import ast as A
+from ... import types as T
+from ...analysis import recursive_blocks, written_roots
+from ...errors import SclSemanticError
+from ...walk import walk_expr
+from ..opcount import expression_cost, statement_costs
+from .effects import Effects
+from .domain import Env, Itv, Known, hull, join, path_key, type_range
+from .evaluate import Evaluator
+from .loops import (array_passes, counter_passes, every_pass_exprs, geometric_passes, induction,
+                    interval_passes, while_array_passes)
+
+State = tuple  # (Env, Counter)
+
+
+def cmax(counts) -> Counter:
+    """The class-wise maximum of operation counts."""
+    out: Counter = Counter()
+    for c in counts:
+        for k, v in c.items():
+            if v > out[k]:
+                out[k] = v
+    return out
+
+
+def _add(a: Counter, b: Counter, times: int = 1) -> Counter:
+    out = Counter(a)
+    for k, v in b.items():
+        out[k] += v * times
+    return out
+
+
+def _freeze(env: Env) -> frozenset:
+    return frozenset(env.items())
+
+
+class BoundAnalysis:
+    """`call_bound(name, context)`: the bound {class: count} of one call of block `name` whose parameters
+    hold the abstract values of `context` ({lower path: value}, e.g. {"stage": Itv(3, 3)}).
+
+    `premises`: {(lower UDT name, lower member): value} every value of that UDT holds (e.g. nDofs = n).
+    `stubs`: lower names of blocks whose calls add only the call itself; `stub_contexts` collects the
+    contexts they were called in (to bound them apart)."""
+
+    def __init__(self, checked, premises=None, stubs=(), max_paths: int = 8):
+        self.checked = checked
+        self.eval = Evaluator(checked, premises or {}, self._call_value)
+        self.effects = Effects(checked)
+        self.stubs = set(stubs)
+        self.stub_contexts: dict[str, list[dict]] = {}
+        self.max_paths = max_paths
+        self._memo: dict = {}
+        self.loop_passes: dict[A.Loc, int] = {}   # the largest bound of each loop analysed
+        self._loop_memo: dict = {}
+        self._sinks: list[list[Counter]] = []   # costs of the paths that left the block or loop body
+        self._returns: list[list[Env]] = []     # environments at the RETURNs of the block analysed
+        self._recursive = {checked.blocks[k].pyname for k in checked.code} & recursive_blocks(checked)
+        self._texts = {f.path: f.text for f in checked.files}
+
+    # ------------------------------------------------------------ blocks
+    def call_bound(self, name: str, context: dict | None = None) -> Counter:
+        key = name.lower()
+        block = self.checked.code.get(key)
+        if block is None:
+            raise KeyError(f"no block {name!r}")
+        if self.checked.blocks[key].pyname in self._recursive:
+            self._error(block.name_loc, f'"{block.name}" can call itself: no static bound for its calls')
+        return Counter(self._analyse(key, block, context)[0])
+
+    def call_value(self, name: str, context: dict | None = None):
+        """The abstract value an FC call returns in `context` (None: nothing known)."""
+        key = name.lower()
+        return self._analyse(key, self.checked.code[key], context)[1]
+
+    def _analyse(self, key: str, block: A.CodeBlock, context: dict | None) -> tuple:
+        ctx = dict(context or {})
+        memo_key = (key, _freeze(Env(ctx)))
+        if memo_key not in self._memo:
+            self._sinks.append([])
+            self._returns.append([])
+            states = self.run(block.body, [(Env(ctx), Counter())])
+            ended, returned = self._sinks.pop(), self._returns.pop()
+            envs = [env for env, _ in states] + returned
+            values = [env.get(key) for env in envs]
+            value = None if not values or None in values else values[0]
+            for v in values[1:]:
+                value = hull(value, v)
+            self._memo[memo_key] = (cmax([c for _, c in states] + ended), value)
+        return self._memo[memo_key]
+
+    def _error(self, loc: A.Loc, message: str):
+        lines = self._texts.get(loc.path, "").splitlines()
+        source = lines[loc.line - 1] if 0 < loc.line <= len(lines) else None
+        raise SclSemanticError(message, loc.path, loc.line, loc.column, source)
+
+    # ------------------------------------------------------------ statements
+    def run(self, body: list, states: list) -> list:
+        for s in body:
+            if not states:
+                break
+            states = self.stmt(s, states)
+        return states
+
+    def stmt(self, s: A.Stmt, states: list) -> list:
+        if isinstance(s, A.Region):
+            return self.run(s.body, states)
+        if isinstance(s, A.If):
+            return self._merge([out for st in states for out in self._if(s, *st)])
+        if isinstance(s, A.Case):
+            return self._merge([out for st in states for out in self._case(s, *st)])
+        if isinstance(s, A.For):
+            return [self._for(s, *st) for st in states]
+        if isinstance(s, A.While):
+            return [self._while(s, *st) for st in states]
+        if isinstance(s, A.Repeat):
+            self._error(s.loc, "no static bound for this loop (REPEAT loops are not bounded by the analysis)")
+        own = _own(s)
+        if isinstance(s, (A.Return, A.Exit, A.Continue)):
+            self._sinks[-1].extend(_add(c, own) for _, c in states)
+            if isinstance(s, A.Return):
+                self._returns[-1].extend(env for env, _ in states)
+            return []
+        out = []
+        for env, cost in states:
+            cost = _add(cost, own)
+            if isinstance(s, A.Assign):
+                cost = _add(cost, self._calls(s.value, env))
+                cost = _add(cost, self._calls(s.target, env))
+                self._assign(s, env)
+            elif isinstance(s, A.CallStmt):
+                cost = _add(cost, self._calls(s.call, env))
+            out.append((env, cost))
+        return out
+
+    def _assign(self, s: A.Assign, env: Env) -> None:
+        key = path_key(s.target)
+        if key is not None and T.is_elementary(s.target.ty):
+            v = self.eval.value(s.value, env)
+            env.kill(key)
+            if v is not None:
+                env[key] = v
+        elif key is not None:
+            src = path_key(s.value)
+            known = env.known_under(src, key) if src is not None else {}
+            env.kill(key)
+            env.update(known)
+        else:
+            env.kill_lvalue(s.target)
+
+    def _if(self, s: A.If, env: Env, cost: Counter) -> list:
+        out = []
+        for cond, body in s.branches:
+            cost = _add(cost, _own_expr(cond))
+            cost = _add(cost, self._calls(cond, env))
+            v = self.eval.value(cond, env)
+            if v == Known(False):
+                continue
+            benv = env.copy()
+            self._refine(benv, cond, True)
+            out.extend(self.run(body, [(benv, cost)]))
+            if v == Known(True):
+                return out
+            env = env.copy()
+            self._refine(env, cond, False)
+        out.extend(self.run(s.orelse, [(env, cost)]) if s.orelse else [(env, cost)])
+        return out
+
+    def _case(self, s: A.Case, env: Env, cost: Counter) -> list:
+        cost = _add(_add(cost, _own(s)), self._calls(s.selector, env))
+        sel = self.eval.value(s.selector, env)
+        out, matched = [], False
+        for labels, body in s.branches:
+            ranges = [(lb.low.const, lb.high.const if lb.high is not None else lb.low.const) for lb in labels]
+            if isinstance(sel, Itv) and all(isinstance(lo, int) and isinstance(hi, int) for lo, hi in ranges):
+                if not any(lo <= sel.hi and sel.lo <= hi for lo, hi in ranges):
+                    continue
+                matched = matched or (sel.const is not None)
+            out.extend(self.run(body, [(env.copy(), cost)]))
+        if not matched:
+            out.extend(self.run(s.orelse, [(env, cost)]) if s.orelse else [(env, cost)])
+        return out
+
+    def _refine(self, env: Env, cond: A.Expr, truth: bool) -> None:
+        """Narrow what `cond` tells on its branch: a Bool variable, or an integer one against a constant."""
+        while isinstance(cond, A.Unary) and cond.op == "NOT":
+            cond, truth = cond.operand, not truth
+        key = path_key(cond)
+        if key is not None and cond.ty == T.BOOL:
+            env[key] = Known(truth)
+            return
+        if not isinstance(cond, A.Binary) or cond.op not in ("<", "<=", ">", ">=", "="):
+            return
+        key, c = path_key(cond.left), self.eval.value(cond.right, env)
+        if key is None or not isinstance(c, Itv) or c.const is None:
+            return
+        cur = self.eval.value(cond.left, env) or type_range(cond.left.ty)
+        if not isinstance(cur, Itv):
+            return
+        k, op = c.const, cond.op
+        if not truth:
+            op = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "=": None}[op]
+        lo, hi = cur
+        if op == "<":
+            hi = min(hi, k - 1)
+        elif op == "<=":
+            hi = min(hi, k)
+        elif op == ">":
+            lo = max(lo, k + 1)
+        elif op == ">=":
+            lo = max(lo, k)
+        elif op == "=":
+            lo, hi = max(lo, k), min(hi, k)
+        if lo <= hi:
+            env[key] = Itv(lo, hi)
+
+    # ------------------------------------------------------------ loops
+    def _for(self, s: A.For, env: Env, cost: Counter) -> State:
+        key = path_key(s.var)
+        if key is None or key.split(".")[0] in written_roots(s.body):
+            self._error(s.loc, "no static bound for this loop (the FOR variable is written in its body)")
+        for e in (s.start, s.end, s.step):
+            if e is not None:
+                cost = _add(cost, self._calls(e, env))
+        start, end = self.eval.value(s.start, env), self.eval.value(s.end, env)
+        step = self.eval.value(s.step, env) if s.step is not None else Itv(1, 1)
+        if not isinstance(step, Itv) or step.const in (None, 0):
+            self._error(s.loc, "no static bound for this loop (its step is not a known constant)")
+        k = step.const
+        passes = _least(interval_passes(start, end, k), array_passes(every_pass_exprs(None, s.body, key), key))
+        if passes is None:
+            self._error(s.loc, "no static bound for this loop (its bounds are unknown and no array index "
+                               "bounds its variable)")
+        self._note(s, passes)
+        benv, after = self._loop_envs(env, s.body, passes)
+        benv.kill(key)
+        var = _for_range(start, end, k, passes)
+        if var is not None:
+            benv[key] = var
+        body = self._loop_body(s.body, benv) if passes else Counter()
+        after.kill(key)
+        return after, _add(_add(cost, _own(s), passes + 1), body, passes)
+
+    def _while(self, s: A.While, env: Env, cost: Counter) -> State:
+        if self.eval.value(s.cond, env) == Known(False):
+            return env, _add(_add(cost, _own(s)), self._calls(s.cond, env))
+        written = written_roots(s.body)
+
+        def invariant(e):
+            return all(path_key(x) is None or path_key(x).split(".")[0] not in written
+                       for x in walk_expr(e) if isinstance(x, (A.Name, A.Member)))
+
+        passes = _least(counter_passes(s.cond, s.body, lambda e: self.eval.value(e, env), invariant),
+                        while_array_passes(s.cond, s.body), geometric_passes(s.cond, s.body))
+        if passes is None:
+            self._error(s.loc, "no static bound for this loop (no decreasing counter, array index or "
+                               "geometric factor bounds it)")
+        self._note(s, passes)
+        benv, after = self._loop_envs(env, s.body, passes)
+        head = _add(_own(s), self._calls(s.cond, benv))
+        body = self._loop_body(s.body, benv) if passes else Counter()
+        return after, _add(_add(cost, head, passes + 1), body, passes)
+
+    def _note(self, s: A.Stmt, passes: int) -> None:
+        self.loop_passes[s.loc] = max(passes, self.loop_passes.get(s.loc, 0))
+
+    def _loop_body(self, body: list, env: Env) -> Counter:
+        """The class-wise maximum over the paths of one pass (left by EXIT, CONTINUE or RETURN included)."""
+        key = (id(body), _freeze(env))
+        if key not in self._loop_memo:
+            self._sinks.append([])
+            states = self.run(body, [(env.copy(), Counter())])
+            ended = self._sinks.pop()
+            self._loop_memo[key] = cmax([c for _, c in states] + ended)
+        return self._loop_memo[key]
+
+    def _loop_envs(self, env: Env, body: list, passes: int) -> tuple[Env, Env]:
+        """(what holds in every pass, what holds after the loop): what the body writes is forgotten, but an
+        integer variable it only steps by constants keeps an interval (loops.induction)."""
+        inside, after = env.copy(), env.copy()
+        for path in self.effects.paths(body):
+            start = env.get(path)
+            steps = induction(body, path, start, passes) if isinstance(start, Itv) else None
+            inside.kill(path)
+            after.kill(path)
+            if steps is not None:
+                inside[path], after[path] = steps
+        return inside, after
+
+    # ------------------------------------------------------------ calls
+    def _calls(self, e: A.Expr, env: Env) -> Counter:
+        """The bounds of the bodies of the FC/FB calls in `e` (their own cost is the statement's); what they
+        write is forgotten in env."""
+        total: Counter = Counter()
+        for x in walk_expr(e):
+            if not isinstance(x, A.Call) or x.target is None or x.target.kind not in ("fc", "fb"):
+                continue
+            info = x.target.info
+            name = info.name.lower()
+            if name in self.checked.code:
+                ctx = self._context(x, env)
+                if name in self.stubs:
+                    self.stub_contexts.setdefault(name, []).append(ctx)
+                else:
+                    total = _add(total, self.call_bound(name, ctx))
+            for p in info.params:
+                arg = x.target.args.get(p.name.lower())
+                if arg is None or p.section == "VAR_INPUT":
+                    continue
+            for path in self.effects.call_paths(x):
+                env.kill(path)
+        return total
+
+    def _call_value(self, call: A.Call, env: Env):
+        name = call.target.info.name.lower()
+        if name not in self.checked.code or name in self.stubs:
+            return None
+        return self.call_value(name, self._context(call, env))
+
+    def _context(self, call: A.Call, env: Env) -> dict:
+        ctx: dict = {}
+        for p in call.target.info.params:
+            arg = call.target.args.get(p.name.lower())
+            if arg is None or p.section == "VAR_OUTPUT":
+                continue
+            low = p.name.lower()
+            if T.is_elementary(p.type):
+                v = self.eval.value(arg.value, env)
+                if v is not None:
+                    ctx[low] = v
+            else:
+                src = path_key(arg.value)
+                if src is not None:
+                    ctx.update(env.known_under(src, low))
+        return ctx
+
+    # ------------------------------------------------------------ paths
+    def _merge(self, states: list) -> list:
+        if len(states) <= self.max_paths:
+            return states
+        groups: dict = {}
+        for env, c in states:
+            k = _freeze(env)
+            groups[k] = (env, cmax([groups[k][1], c])) if k in groups else (env, c)
+        if len(groups) <= self.max_paths:
+            return list(groups.values())
+        env_all = None
+        for env, _ in groups.values():
+            env_all = join(env_all, env)
+        return [(env_all or Env(), cmax(c for _, c in groups.values()))]
+
+
+def _for_range(start, end, k: int, passes: int) -> Itv | None:
+    """The values the FOR variable takes in its passes (None: not known)."""
+    if not passes:
+        return None
+    lo = hi = None
+    if k > 0:
+        lo = start.lo if isinstance(start, Itv) else None
+        hi = end.hi if isinstance(end, Itv) else None
+        if isinstance(start, Itv):
+            hi = min(hi if hi is not None else start.hi + (passes - 1) * k, start.hi + (passes - 1) * k)
+    else:
+        hi = start.hi if isinstance(start, Itv) else None
+        lo = end.lo if isinstance(end, Itv) else None
+        if isinstance(start, Itv):
+            lo = max(lo if lo is not None else start.lo + (passes - 1) * k, start.lo + (passes - 1) * k)
+    return Itv(lo, hi) if lo is not None and hi is not None and lo <= hi else None
+
+
+def _least(*bounds):
+    known = [b for b in bounds if b is not None]
+    return min(known) if known else None
+
+
+def _own(s: A.Stmt) -> Counter:
+    """What one execution of statement s itself costs (opcount.py; not its nested statements), kept on the node."""
+    c = s.__dict__.get("_own_cost")
+    if c is None:
+        lines: dict = {}
+        statement_costs(s, lines)
+        c = s.__dict__["_own_cost"] = sum(lines.values(), Counter())
+    return c
+
+
+def _own_expr(e: A.Expr) -> Counter:
+    c = e.__dict__.get("_own_cost")
+    if c is None:
+        c = e.__dict__["_own_cost"] = Counter()
+        expression_cost(e, c)
+    return c
