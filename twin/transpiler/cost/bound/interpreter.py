@@ -25,10 +25,12 @@ from ..opcount import expression_cost, statement_costs
 from .effects import Effects
 from .domain import Env, Itv, Known, hull, join, path_key, type_range
 from .evaluate import Evaluator
+from .refine import UNBOUNDED, constrain, constrain_compare
 from .loops import (array_passes, counter_passes, every_pass_exprs, geometric_passes, induction,
                     interval_passes, while_array_passes)
 
 State = tuple  # (Env, Counter)
+ENUMERATED_PASSES = 64   # a FOR over at most this many values is analysed for each value
 
 
 def cmax(counts) -> Counter:
@@ -39,6 +41,11 @@ def cmax(counts) -> Counter:
             if v > out[k]:
                 out[k] = v
     return out
+
+
+def cmin(a: Counter, b: Counter) -> Counter:
+    """The class-wise minimum of two upper bounds (itself an upper bound)."""
+    return Counter({k: min(a[k], b[k]) for k in set(a) | set(b)})
 
 
 def _add(a: Counter, b: Counter, times: int = 1) -> Counter:
@@ -127,7 +134,7 @@ class BoundAnalysis:
         if isinstance(s, A.Case):
             return self._merge([out for st in states for out in self._case(s, *st)])
         if isinstance(s, A.For):
-            return [self._for(s, *st) for st in states]
+            return self._merge([out for st in states for out in self._for(s, *st)])
         if isinstance(s, A.While):
             return [self._while(s, *st) for st in states]
         if isinstance(s, A.Repeat):
@@ -174,12 +181,13 @@ class BoundAnalysis:
             if v == Known(False):
                 continue
             benv = env.copy()
-            self._refine(benv, cond, True)
-            out.extend(self.run(body, [(benv, cost)]))
+            if self._refine(benv, cond, True):
+                out.extend(self.run(body, [(benv, cost)]))
             if v == Known(True):
                 return out
             env = env.copy()
-            self._refine(env, cond, False)
+            if not self._refine(env, cond, False):
+                return out
         out.extend(self.run(s.orelse, [(env, cost)]) if s.orelse else [(env, cost)])
         return out
 
@@ -198,41 +206,25 @@ class BoundAnalysis:
             out.extend(self.run(s.orelse, [(env, cost)]) if s.orelse else [(env, cost)])
         return out
 
-    def _refine(self, env: Env, cond: A.Expr, truth: bool) -> None:
-        """Narrow what `cond` tells on its branch: a Bool variable, or an integer one against a constant."""
+    def _refine(self, env: Env, cond: A.Expr, truth: bool) -> bool:
+        """Narrow env by what `cond` (a Bool variable, NOT, AND on its true side, an integer comparison with
+        a known side) tells where it is `truth`; False when no run gets there."""
         while isinstance(cond, A.Unary) and cond.op == "NOT":
             cond, truth = cond.operand, not truth
+        if isinstance(cond, A.Binary) and cond.op == "AND" and cond.ty == T.BOOL and truth:
+            return self._refine(env, cond.left, True) and self._refine(env, cond.right, True)
+        if isinstance(cond, A.Binary) and cond.op == "OR" and cond.ty == T.BOOL and not truth:
+            return self._refine(env, cond.left, False) and self._refine(env, cond.right, False)
         key = path_key(cond)
         if key is not None and cond.ty == T.BOOL:
+            if env.get(key) == Known(not truth):
+                return False
             env[key] = Known(truth)
-            return
-        if not isinstance(cond, A.Binary) or cond.op not in ("<", "<=", ">", ">=", "="):
-            return
-        key, c = path_key(cond.left), self.eval.value(cond.right, env)
-        if key is None or not isinstance(c, Itv) or c.const is None:
-            return
-        cur = self.eval.value(cond.left, env) or type_range(cond.left.ty)
-        if not isinstance(cur, Itv):
-            return
-        k, op = c.const, cond.op
-        if not truth:
-            op = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "=": None}[op]
-        lo, hi = cur
-        if op == "<":
-            hi = min(hi, k - 1)
-        elif op == "<=":
-            hi = min(hi, k)
-        elif op == ">":
-            lo = max(lo, k + 1)
-        elif op == ">=":
-            lo = max(lo, k)
-        elif op == "=":
-            lo, hi = max(lo, k), min(hi, k)
-        if lo <= hi:
-            env[key] = Itv(lo, hi)
+            return True
+        return constrain_compare(self.eval, env, cond, truth)
 
     # ------------------------------------------------------------ loops
-    def _for(self, s: A.For, env: Env, cost: Counter) -> State:
+    def _for(self, s: A.For, env: Env, cost: Counter) -> list:
         key = path_key(s.var)
         if key is None or key.split(".")[0] in written_roots(s.body):
             self._error(s.loc, "no static bound for this loop (the FOR variable is written in its body)")
@@ -254,9 +246,43 @@ class BoundAnalysis:
         var = _for_range(start, end, k, passes)
         if var is not None:
             benv[key] = var
-        body = self._loop_body(s.body, benv) if passes else Counter()
+        body = _add(Counter(), self._loop_body(s.body, benv), passes) if passes else Counter()
+        if var is not None and abs(k) == 1 and var.hi - var.lo < ENUMERATED_PASSES:
+            # every value at most once: the sum over the values, each pass with its value known
+            each: Counter = Counter()
+            for v in range(var.lo, var.hi + 1):
+                benv[key] = Itv(v, v)
+                each = _add(each, self._loop_body(s.body, benv))
+            body = cmin(body, each)
         after.kill(key)
-        return after, _add(_add(cost, _own(s), passes + 1), body, passes)
+        ran = (after, _add(_add(cost, _own(s), passes + 1), body))
+        if not passes:
+            return [(env, _add(cost, _own(s)))]
+        return self._split_passes(s, k, env, after, ran, cost)
+
+    def _split_passes(self, s: A.For, k: int, env: Env, after: Env, ran: State, cost: Counter) -> list:
+        """The loop as two paths where its known bound side decides: no pass (the bounds cross: what the other
+        side is made of is narrowed, the environment unchanged) and some passes (the bounds do not cross)."""
+        written = self.effects.paths(s.body)
+        read = {path_key(x) for e in (s.start, s.end) for x in walk_expr(e)} - {None}
+        if any(r == w or r.startswith(w + ".") or w.startswith(r + ".") for r in read for w in written):
+            return [ran]
+        start, end = self.eval.value(s.start, env), self.eval.value(s.end, env)
+        low_side, high_side = (s.start, s.end) if k > 0 else (s.end, s.start)
+        low, high = (start, end) if k > 0 else (end, start)
+        if isinstance(low, Itv) and low.const is not None:
+            side, c, none, some = high_side, low.const, (-UNBOUNDED, low.const - 1), (low.const, UNBOUNDED)
+        elif isinstance(high, Itv) and high.const is not None:
+            side, c, none, some = low_side, high.const, (high.const + 1, UNBOUNDED), (-UNBOUNDED, high.const)
+        else:
+            return [ran]
+        out = []
+        skipped = env.copy()
+        if constrain(self.eval, skipped, side, *none):
+            out.append((skipped, _add(cost, _own(s))))
+        if constrain(self.eval, ran[0], side, *some):
+            out.append(ran)
+        return out
 
     def _while(self, s: A.While, env: Env, cost: Counter) -> State:
         if self.eval.value(s.cond, env) == Known(False):
