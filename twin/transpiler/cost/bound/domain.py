@@ -1,7 +1,7 @@
 """The abstract values of the cost bound: integer intervals and known constants, held per access path.
 
 A value is an `Itv` (an integer interval, a constant when lo = hi), a `Known` constant of another type
-(Bool, LReal, bit strings as integers are intervals too) or None (nothing known). An `Env` maps access paths
+(Bool, LReal; bit strings are integers), an `Excl` (an integer other than one value) or None (nothing known). An `Env` maps access paths
 ("input.ndofs", "stage") to values; a path not in it is unknown, or the range of its integer type.
 """
 
@@ -24,6 +24,12 @@ class Itv(NamedTuple):
 
 class Known(NamedTuple):
     value: object
+
+
+class Excl(NamedTuple):
+    """An integer known to differ from `value`."""
+
+    value: int
 
 
 def const_value(v):

@@ -11,7 +11,7 @@ import operator
 
 from ... import ast as A
 from ... import types as T
-from .domain import Env, Itv, Known, from_python, path_key, type_range
+from .domain import Env, Excl, Itv, Known, from_python, path_key, type_range
 
 _COMPARE = {"=": operator.eq, "<>": operator.ne, "<": operator.lt, "<=": operator.le, ">": operator.gt,
             ">=": operator.ge}
@@ -36,6 +36,12 @@ def _bool(v):
 
 
 def _compare(op: str, a, b):
+    if isinstance(b, Excl):
+        a, b, op = b, a, {"<": ">", "<=": ">=", ">": "<", ">=": "<="}.get(op, op)
+    if isinstance(a, Excl):
+        if isinstance(b, Itv) and b.const == a.value and op in ("=", "<>"):
+            return Known(op == "<>")
+        return None
     if isinstance(a, Itv) and isinstance(b, Itv):
         if a.const is not None and b.const is not None:
             return Known(_COMPARE[op](a.lo, b.lo))

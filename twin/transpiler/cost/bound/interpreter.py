@@ -30,6 +30,7 @@ from .loops import (array_passes, counter_passes, every_pass_exprs, geometric_pa
                     interval_passes, while_array_passes)
 
 State = tuple  # (Env, Counter)
+MAX_CASES = 4            # environments a condition splits into at most
 ENUMERATED_PASSES = 64   # a FOR over at most this many values is analysed for each value
 
 
@@ -173,23 +174,44 @@ class BoundAnalysis:
             env.kill_lvalue(s.target)
 
     def _if(self, s: A.If, env: Env, cost: Counter) -> list:
+        return self._branches(s.branches, s.orelse, env, cost)
+
+    def _branches(self, branches: list, orelse, env: Env, cost: Counter) -> list:
+        if not branches:
+            return self.run(orelse, [(env, cost)]) if orelse else [(env, cost)]
+        cond, body = branches[0]
+        cost = _add(_add(cost, _own_expr(cond)), self._calls(cond, env))
+        v = self.eval.value(cond, env)
         out = []
-        for cond, body in s.branches:
-            cost = _add(cost, _own_expr(cond))
-            cost = _add(cost, self._calls(cond, env))
-            v = self.eval.value(cond, env)
-            if v == Known(False):
-                continue
-            benv = env.copy()
-            if self._refine(benv, cond, True):
-                out.extend(self.run(body, [(benv, cost)]))
-            if v == Known(True):
-                return out
-            env = env.copy()
-            if not self._refine(env, cond, False):
-                return out
-        out.extend(self.run(s.orelse, [(env, cost)]) if s.orelse else [(env, cost)])
+        if v != Known(False):
+            for taken in self._cases(env, cond, True):
+                out.extend(self.run(body, [(taken, cost)]))
+        if v != Known(True):
+            for other in self._cases(env, cond, False):
+                out.extend(self._branches(branches[1:], orelse, other, cost))
         return out
+
+    def _cases(self, env: Env, cond: A.Expr, truth: bool) -> list:
+        """The environments where `cond` is `truth`, narrowed: a disjunction gives one per operand (A OR B
+        true: A true, or A false and B true), at most MAX_CASES (else their join)."""
+        while isinstance(cond, A.Unary) and cond.op == "NOT":
+            cond, truth = cond.operand, not truth
+        if isinstance(cond, A.Binary) and cond.op in ("AND", "OR") and cond.ty == T.BOOL:
+            left = self._cases(env, cond.left, truth)
+            both = [e for x in left for e in self._cases(x, cond.right, truth)]
+            if (cond.op == "AND") == truth:
+                out = both
+            else:
+                out = left + [e for x in self._cases(env, cond.left, not truth)
+                              for e in self._cases(x, cond.right, truth)]
+            if len(out) > MAX_CASES:
+                joined = None
+                for e in out:
+                    joined = join(joined, e)
+                out = [joined]
+            return out
+        narrowed = env.copy()
+        return [narrowed] if self._refine(narrowed, cond, truth) else []
 
     def _case(self, s: A.Case, env: Env, cost: Counter) -> list:
         cost = _add(_add(cost, _own(s)), self._calls(s.selector, env))
@@ -207,14 +229,8 @@ class BoundAnalysis:
         return out
 
     def _refine(self, env: Env, cond: A.Expr, truth: bool) -> bool:
-        """Narrow env by what `cond` (a Bool variable, NOT, AND on its true side, an integer comparison with
-        a known side) tells where it is `truth`; False when no run gets there."""
-        while isinstance(cond, A.Unary) and cond.op == "NOT":
-            cond, truth = cond.operand, not truth
-        if isinstance(cond, A.Binary) and cond.op == "AND" and cond.ty == T.BOOL and truth:
-            return self._refine(env, cond.left, True) and self._refine(env, cond.right, True)
-        if isinstance(cond, A.Binary) and cond.op == "OR" and cond.ty == T.BOOL and not truth:
-            return self._refine(env, cond.left, False) and self._refine(env, cond.right, False)
+        """Narrow env by what `cond` (a Bool variable, an integer comparison with a known side) tells where it
+        is `truth`; False when no run gets there."""
         key = path_key(cond)
         if key is not None and cond.ty == T.BOOL:
             if env.get(key) == Known(not truth):

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from ... import ast as A
 from ... import types as T
-from .domain import Env, Itv, path_key, type_range
+from .domain import Env, Excl, Itv, path_key, type_range
 
 UNBOUNDED = 1 << 62
 
@@ -100,5 +100,14 @@ def constrain_compare(ev, env: Env, cond: A.Expr, truth: bool) -> bool:
               "=": (c, c)}
     if op == "<>":
         v = ev.value(side, env)
-        return not (isinstance(v, Itv) and v.const == c)
+        if isinstance(v, Itv):
+            if v.const == c:
+                return False
+            if v.lo == c or v.hi == c:
+                return constrain(ev, env, side, v.lo + (v.lo == c), v.hi - (v.hi == c))
+            return True
+        key = path_key(_strip(side))
+        if key is not None and v is None:
+            env[key] = Excl(c)
+        return True
     return constrain(ev, env, side, *bounds[op])
