@@ -1,22 +1,21 @@
 """The proven bound of one call of FB "RuckigOtg" (docs/otg.md, "Proven bound").
 
-`otg_bound(checked, dofs, stages_per_cycle)` analyses the FB with stagesPerCycle = S and every nDofs = dofs
-(premise: the FB serves that many axes; every "typeRuckigInput" and "typeRuckigTrajectory" it holds has
-that nDofs) twice:
-- whole: the FB body with its calls of "RuckigCalculateStage" analysed inline (the stage unknown);
-- windows: the FB with those calls counting only the call itself (`rest`), plus the bound of each stage
-  s = 0 .. count-1 ("RuckigCalculateStage" with stage = s in the context the FB calls it in), summed over
-  S consecutive stages. A call runs at most S passes of its stage loop (the loop's counter rule), each with
-  the next stage index (the FB sets #stage to 0 at the start and adds 1 after each stage; premise: nothing
-  else writes the instance's #stage), so it runs the stages of some window s0 .. s0+S-1 (those at or
-  beyond count run none).
-Both are upper bounds; `seconds(cpu)` is the smaller of the two on that CPU.
+`OtgBound(checked, dofs)` analyses the FB with every nDofs = dofs (premise: the FB serves that many axes;
+every "typeRuckigInput" and "typeRuckigTrajectory" it holds has that nDofs):
+- `rest(S)`: the FB call with stagesPerCycle = S, its calls of "RuckigCalculateStage" counting only the
+  call itself: the per-call part, the start of a calculation, the stage loop, the takeover with the
+  extrema, the error stop;
+- `stages[s]`: "RuckigCalculateStage" with stage = s (s = 0 .. count-1), in the context the FB calls it in.
+A call runs at most S passes of its stage loop (the loop's counter rule), each with the next stage index (the
+FB sets #stage to 0 at the start of a calculation and adds 1 after each stage; premise: nothing else writes
+the instance's #stage), so it runs the stages of some window s0 .. s0+S-1 (those at or beyond count run
+none): `seconds(S, cpu)` = rest(S) + the largest window on that CPU. Analysing the FB with the stages inline
+(the stage index unknown) is sound too but takes the worst stage S times.
 """
 
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
 
 from ..timing import estimate_seconds
 from .domain import Itv, hull
@@ -33,19 +32,33 @@ def dof_premises(checked, dofs: int) -> dict:
             if u.name and u.field("ndofs") is not None}
 
 
-@dataclass
 class OtgBound:
-    dofs: int
-    stages_per_cycle: int
-    whole: Counter                  # the FB call, its stages analysed inline
-    rest: Counter                   # the FB call without the bodies of its stages
-    stages: list[Counter] = field(default_factory=list)   # stage s of "RuckigCalculateStage"
-    loop_passes: dict = field(default_factory=dict)       # A.Loc -> the largest bound of that loop
+    """The proven bound of "RuckigOtg" calls with `dofs` axes; `premises` add to dof_premises (e.g.
+    {("typeruckiginput", "durationdiscretization"): Itv(0, 0)})."""
 
-    def windows(self) -> list[Counter]:
-        """The stages a call can run, summed: every window of stages_per_cycle consecutive stages."""
-        s, n = self.stages_per_cycle, len(self.stages)
-        if s <= 0 or not n:
+    def __init__(self, checked, dofs: int, premises: dict | None = None):
+        self.dofs = dofs
+        self.analysis = BoundAnalysis(checked, {**dof_premises(checked, dofs), **(premises or {})}, stubs=(STAGE,))
+        self._rest: dict[int, Counter] = {}
+        self.rest(1)
+        calls = self.analysis.stub_contexts.get(STAGE, [])
+        count = self.analysis.call_value(STAGE_COUNT, {"n": Itv(dofs, dofs)})
+        if not isinstance(count, Itv) or count.const is None or not calls:
+            raise ValueError(f'"RuckigOtg" calls no "RuckigCalculateStage" of a known count for {dofs} DoFs')
+        common = _common(calls)
+        self.stages = [self.analysis.call_bound(STAGE, {**common, "stage": Itv(s, s)}) for s in range(count.const)]
+
+    def rest(self, stages_per_cycle: int) -> Counter:
+        """The FB call with stagesPerCycle = stages_per_cycle, without the bodies of its stages."""
+        if stages_per_cycle not in self._rest:
+            context = {"stagespercycle": Itv(stages_per_cycle, stages_per_cycle)}
+            self._rest[stages_per_cycle] = self.analysis.call_bound(OTG, context)
+        return self._rest[stages_per_cycle]
+
+    def windows(self, stages_per_cycle: int) -> list[Counter]:
+        """What the stages of one call can add: every window of stages_per_cycle consecutive stages."""
+        s, n = stages_per_cycle, len(self.stages)
+        if s <= 0:
             return [Counter()]
         out = []
         for first in range(n):
@@ -55,42 +68,41 @@ class OtgBound:
             out.append(total)
         return out
 
-    def seconds(self, cpu: str) -> float:
-        """The bound of one call [s] on `cpu`."""
-        windowed = estimate_seconds(self.rest, cpu) + max(estimate_seconds(w, cpu) for w in self.windows())
-        return min(estimate_seconds(self.whole, cpu), windowed)
+    def seconds(self, stages_per_cycle: int, cpu: str) -> float:
+        """The bound of one call [s] on `cpu` (the time is linear in the counts: a window's time is the sum of
+        its stages' times)."""
+        times = [estimate_seconds(c, cpu) for c in self.stages]
+        s, window = max(stages_per_cycle, 0), 0.0
+        running = sum(times[:s])
+        window = running
+        for first in range(1, len(times)):
+            running += (times[first + s - 1] if first + s - 1 < len(times) else 0.0) - times[first - 1]
+            window = max(window, running)
+        return estimate_seconds(self.rest(stages_per_cycle), cpu) + (window if s else 0.0)
 
-    def counts(self) -> Counter:
-        """A bound {class: count} of one call (valid on every CPU)."""
-        windowed = Counter(self.rest)
-        windowed.update(cmax(self.windows()))
-        return min((self.whole, windowed), key=lambda c: estimate_seconds(c, "1516-3"))
+    def counts(self, stages_per_cycle: int) -> Counter:
+        """A bound {class: count} of one call, valid on every CPU (the class-wise maximum of the windows)."""
+        out = Counter(self.rest(stages_per_cycle))
+        out.update(cmax(self.windows(stages_per_cycle)))
+        return out
 
+    def stage_call_seconds(self, stage: int, cpu: str) -> float:
+        """The bound [s] of a call at one stage per call that runs stage `stage` (-1: none)."""
+        extra = estimate_seconds(self.stages[stage], cpu) if 0 <= stage < len(self.stages) else 0.0
+        return estimate_seconds(self.rest(1), cpu) + extra
 
-def otg_bound(checked, dofs: int, stages_per_cycle: int) -> OtgBound:
-    """The proven bound of one "RuckigOtg" call with `dofs` axes and stagesPerCycle = stages_per_cycle."""
-    context = {"stagespercycle": Itv(stages_per_cycle, stages_per_cycle)}
-    premises = dof_premises(checked, dofs)
-    full = BoundAnalysis(checked, premises)
-    whole = full.call_bound(OTG, context)
-    split = BoundAnalysis(checked, premises, stubs=(STAGE,))
-    rest = split.call_bound(OTG, context)
-    stages = []
-    calls = split.stub_contexts.get(STAGE, [])
-    if stages_per_cycle > 0 and calls:
-        common = _common(calls)
-        count = split.call_value(STAGE_COUNT, {"n": Itv(dofs, dofs)})
-        if not isinstance(count, Itv) or count.const is None:
-            raise ValueError(f'"RuckigCalculateStageCount" is not known for {dofs} DoFs')
-        stages = [split.call_bound(STAGE, {**common, "stage": Itv(s, s)}) for s in range(count.const)]
-    passes = dict(split.loop_passes)
-    for loc, n in full.loop_passes.items():
-        passes[loc] = max(n, passes.get(loc, 0))
-    return OtgBound(dofs, stages_per_cycle, whole, rest, stages, passes)
+    def fitting(self, cpu: str, budget: float) -> int:
+        """The largest stagesPerCycle (1 .. all stages + 2) whose proven bound fits `budget` [s]; 0: none."""
+        best = 0
+        for s in range(1, len(self.stages) + 3):
+            if self.seconds(s, cpu) > budget:
+                break
+            best = s
+        return best
 
 
 def _common(contexts: list[dict]) -> dict:
-    """What every context knows (the hull of the values)."""
+    """What every context knows (the hull of the values), the stage index left out."""
     out = dict(contexts[0])
     for ctx in contexts[1:]:
         out = {k: h for k, v in out.items() if k in ctx and (h := hull(v, ctx[k])) is not None}
