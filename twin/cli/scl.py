@@ -6,6 +6,10 @@
         [--bench]                             with the benchmark blocks of scl/bench/
   ruckig-twin scl cost [--cpu 1516-3] [--dofs 4] [--cases N] [--seed S] [--budget SECONDS] [PATH...]
                                               estimated S7-1500 execution time of one RuckigOtg call
+                                              (--budget: measured and proven stagesPerCycle; exit 1 when
+                                              not even one stage per call fits by the measured corpus)
+        [--bound] [--continuous]              the proven bound of every stage next to the measured worst
+                                              (--continuous: premise durationDiscretization = Continuous)
         [--write-bench-cases F.db]            write DB RuckigBenchCases (scl/bench/) from the corpus instead
   ruckig-twin scl transpile PATH... -o F.py  write the generated Python module
         [--temps reset|kept|poison]           what VAR_TEMP holds when a call starts (docs/scl-dialect.md)
@@ -47,7 +51,15 @@ def add_arguments(parser) -> None:
     cost.add_argument("--seed", type=int, default=1, help="corpus seed (default 1)")
     cost.add_argument("--budget", type=float, metavar="SECONDS",
                       help="bounded-cost mode: find the stagesPerCycle whose every call fits this budget [s] "
-                           "(e.g. 0.25e-3) and report the calls of the corpus with it")
+                           "(e.g. 0.25e-3) and report the calls of the corpus with it, and the largest one whose "
+                           "proven bound fits; exit code 1 when not even one stage per call fits the corpus")
+    cost.add_argument("--bound", action="store_true",
+                      help="print the proven (static) bound of every stage of the bounded-cost mode on --cpu next "
+                           "to the worst measured call at one stage per call")
+    cost.add_argument("--continuous", action="store_true",
+                      help="proven bounds under the premise that every input has durationDiscretization = "
+                           "Continuous (the rounding to discrete durations is otherwise bounded only by the "
+                           "LREAL exponent range)")
     cost.add_argument("--write-bench-cases", metavar="PATH",
                       help="write the source of DB RuckigBenchCases (scl/bench/) from the corpus instead")
     parser.set_defaults(run=run)

@@ -52,7 +52,9 @@ def run_cost(args) -> int:
         return _write(args.write_bench_cases, bench_cases_source(args.dofs, args.seed, paths),
                       f"benchmark cases, {args.dofs} DoFs, seed {args.seed}")
     if args.budget is not None:
-        return run_bounded(args, paths)
+        return run_bounded(args, paths, instrumented.checked)
+    if args.bound:
+        return run_bound(args, paths, instrumented.checked)
     calls = run_corpus(args.dofs, args.cases, args.seed, paths)
     calculating = [c for c in calls if c.calculating]
     steady = [c for c in calls if not c.calculating]
@@ -127,9 +129,24 @@ def _fitting_stages(calls, cpu: str, budget: float, most: int) -> int:
     return best
 
 
-def run_bounded(args, paths: tuple[str, ...]) -> int:
-    """`scl cost --budget`: the stagesPerCycle that fits the budget per CPU and the corpus run with it on --cpu.
-    Exit code 1 when not even one stage per call fits on --cpu."""
+def run_bound(args, paths: tuple[str, ...], checked) -> int:
+    """`scl cost --bound`: the proven bound of every stage next to the worst corpus call that ran it."""
+    from twin.cli.scl_bound import otg_bound, print_stage_table
+    from twin.otg.cost_corpus import run_corpus
+
+    bound = otg_bound(checked, args.dofs, args.continuous)
+    calls = run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=1)
+    print(f"RuckigOtg bounded-cost mode, {args.dofs} DoFs: {args.cases} corpus cases (seed {args.seed}), "
+          f"{len(calls)} calls at one stage per call")
+    print_stage_table(checked, bound, calls, args.cpu, args.continuous)
+    return 0
+
+
+def run_bounded(args, paths: tuple[str, ...], checked) -> int:
+    """`scl cost --budget`: the stagesPerCycle that fits the budget per CPU and the corpus run with it on --cpu,
+    then the proven bound. Exit code 1 when not even one stage per call fits the corpus on --cpu."""
+    from twin.cli.scl_bound import otg_bound, print_proven
+
     from twin.otg.cost_corpus import run_corpus
 
     if not args.budget > 0.0:
@@ -148,9 +165,11 @@ def run_bounded(args, paths: tuple[str, ...]) -> int:
         mark = " <" if cpu == args.cpu else ""
         print(f"{CPU_NAMES[cpu]:<18} {worst * 1e3:>24.3f} {fitting[cpu] or 'none':>21} {latency:>16}{mark}")
     stages = fitting[args.cpu]
+    bound = otg_bound(checked, args.dofs, args.continuous)
     if not stages:
         print(f"\nno stagesPerCycle fits {args.budget * 1e3:.3f} ms on {CPU_NAMES[args.cpu]}: its most expensive "
               f"stage alone takes longer")
+        print_proven(bound, args.budget, args.cpu, 0, args.continuous)
         return 1
     calls = one if stages == 1 else run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=stages)
     while stages > 1 and max(estimate_seconds(c.counts, args.cpu) for c in calls) > args.budget:
@@ -163,6 +182,7 @@ def run_bounded(args, paths: tuple[str, ...]) -> int:
           f"{_calculation_calls(most, stages)} calls; per call [ms] over {len(calls)} calls: worst "
           f"{max(times):.3f}, calculating median {statistics.median(calculating):.3f} / p99 "
           f"{_quantile(calculating, 0.99):.3f}, steady worst {max(steady):.3f} (budget {args.budget * 1e3:.3f})")
+    print_proven(bound, args.budget, args.cpu, stages, args.continuous)
     return 0 if max(times) <= args.budget * 1e3 else 1
 
 

@@ -9,7 +9,8 @@ class-wise maximum over the paths through its body times the bound of its passes
 the callee's bound in the context of its arguments (the known values, memoised per block and context).
 The result is the class-wise maximum over the paths that end the block. A class-wise maximum is an upper
 bound in time on every CPU: the time of a call is a positive linear combination of its class counts
-(timing.py). Paths that leave by RETURN, EXIT or CONTINUE end with what they executed.
+(timing.py). Paths that leave by RETURN, EXIT or CONTINUE end with what they executed. Each call also adds
+its block's last line once where the counter charges it for the implicit return located there.
 """
 
 from __future__ import annotations
@@ -20,8 +21,8 @@ from ... import ast as A
 from ... import types as T
 from ...analysis import recursive_blocks, written_roots
 from ...errors import SclSemanticError
-from ...walk import walk_expr
-from ..opcount import expression_cost, statement_costs
+from ...walk import end_line, walk_expr
+from ..opcount import expression_cost, line_costs, statement_costs
 from .effects import Effects
 from .domain import Env, Itv, Known, hull, join, path_key, type_range
 from .evaluate import Evaluator
@@ -78,10 +79,11 @@ class BoundAnalysis:
         self._memo: dict = {}
         self.loop_passes: dict[A.Loc, int] = {}   # the largest bound of each loop analysed
         self._loop_memo: dict = {}
-        self._sinks: list[list[Counter]] = []   # costs of the paths that left the block or loop body
+        self._sinks: list[list] = []   # (leaves the loop, cost) of the paths that left the block or loop body
         self._returns: list[list[Env]] = []     # environments at the RETURNs of the block analysed
         self._recursive = {checked.blocks[k].pyname for k in checked.code} & recursive_blocks(checked)
         self._texts = {f.path: f.text for f in checked.files}
+        self._line_costs: dict | None = None
 
     # ------------------------------------------------------------ blocks
     def call_bound(self, name: str, context: dict | None = None) -> Counter:
@@ -105,14 +107,26 @@ class BoundAnalysis:
             self._sinks.append([])
             self._returns.append([])
             states = self.run(block.body, [(Env(ctx), Counter())])
-            ended, returned = self._sinks.pop(), self._returns.pop()
+            ended, returned = [c for _, c in self._sinks.pop()], self._returns.pop()
             envs = [env for env, _ in states] + returned
             values = [env.get(key) for env in envs]
             value = None if not values or None in values else values[0]
             for v in values[1:]:
                 value = hull(value, v)
-            self._memo[memo_key] = (cmax([c for _, c in states] + ended), value)
+            total = _add(cmax([c for _, c in states] + ended), self._end_line(block))
+            self._memo[memo_key] = (total, value)
         return self._memo[memo_key]
+
+    def _end_line(self, block: A.CodeBlock) -> Counter:
+        """The operations of the block's last line, which the counter charges once more for the implicit return
+        located there (counting.py) unless that line ran just before it (a last statement on the top level); the
+        bound adds them once per call so that it stays above the counts."""
+        last = block.body[-1] if block.body else None
+        if isinstance(last, (A.Assign, A.CallStmt)):
+            return Counter()
+        if self._line_costs is None:
+            self._line_costs = line_costs(self.checked)
+        return self._line_costs.get((block.loc.path, end_line(block)), Counter())
 
     def _error(self, loc: A.Loc, message: str):
         lines = self._texts.get(loc.path, "").splitlines()
@@ -142,7 +156,8 @@ class BoundAnalysis:
             self._error(s.loc, "no static bound for this loop (REPEAT loops are not bounded by the analysis)")
         own = _own(s)
         if isinstance(s, (A.Return, A.Exit, A.Continue)):
-            self._sinks[-1].extend(_add(c, own) for _, c in states)
+            leaves = not isinstance(s, A.Continue)
+            self._sinks[-1].extend((leaves, _add(c, own)) for _, c in states)
             if isinstance(s, A.Return):
                 self._returns[-1].extend(env for env, _ in states)
             return []
@@ -262,14 +277,17 @@ class BoundAnalysis:
         var = _for_range(start, end, k, passes)
         if var is not None:
             benv[key] = var
-        body = _add(Counter(), self._loop_body(s.body, benv), passes) if passes else Counter()
+        body = _passes_cost(*self._loop_body(s.body, benv), passes)
         if var is not None and abs(k) == 1 and var.hi - var.lo < ENUMERATED_PASSES:
-            # every value at most once: the sum over the values, each pass with its value known
-            each: Counter = Counter()
+            # every value at most once: the sum over the values, each pass with its value known, and the
+            # costliest pass that leaves the loop
+            each, leaves = Counter(), []
             for v in range(var.lo, var.hi + 1):
                 benv[key] = Itv(v, v)
-                each = _add(each, self._loop_body(s.body, benv))
-            body = cmin(body, each)
+                goes_on, leave = self._loop_body(s.body, benv)
+                each = _add(each, goes_on)
+                leaves.append(leave)
+            body = cmin(body, _add(each, cmax(leaves)))
         after.kill(key)
         ran = (after, _add(_add(cost, _own(s), passes + 1), body))
         if not passes:
@@ -317,20 +335,22 @@ class BoundAnalysis:
         self._note(s, passes)
         benv, after = self._loop_envs(env, s.body, passes)
         head = _add(_own(s), self._calls(s.cond, benv))
-        body = self._loop_body(s.body, benv) if passes else Counter()
-        return after, _add(_add(cost, head, passes + 1), body, passes)
+        body = _passes_cost(*self._loop_body(s.body, benv), passes)
+        return after, _add(_add(cost, head, passes + 1), body)
 
     def _note(self, s: A.Stmt, passes: int) -> None:
         self.loop_passes[s.loc] = max(passes, self.loop_passes.get(s.loc, 0))
 
-    def _loop_body(self, body: list, env: Env) -> Counter:
-        """The class-wise maximum over the paths of one pass (left by EXIT, CONTINUE or RETURN included)."""
+    def _loop_body(self, body: list, env: Env) -> tuple[Counter, Counter]:
+        """(the class-wise maximum over the paths of one pass that go on: to the end or a CONTINUE, the same
+        over those that leave the loop: EXIT, RETURN)."""
         key = (id(body), _freeze(env))
         if key not in self._loop_memo:
             self._sinks.append([])
             states = self.run(body, [(env.copy(), Counter())])
             ended = self._sinks.pop()
-            self._loop_memo[key] = cmax([c for _, c in states] + ended)
+            self._loop_memo[key] = (cmax([c for _, c in states] + [c for leaves, c in ended if not leaves]),
+                                    cmax([c for leaves, c in ended if leaves]))
         return self._loop_memo[key]
 
     def _loop_envs(self, env: Env, body: list, passes: int) -> tuple[Env, Env]:
@@ -425,6 +445,13 @@ def _for_range(start, end, k: int, passes: int) -> Itv | None:
         if isinstance(start, Itv):
             lo = max(lo if lo is not None else start.lo + (passes - 1) * k, start.lo + (passes - 1) * k)
     return Itv(lo, hi) if lo is not None and hi is not None and lo <= hi else None
+
+
+def _passes_cost(goes_on: Counter, leaves: Counter, passes: int) -> Counter:
+    """At most `passes` passes of which only the last can leave the loop."""
+    if not passes:
+        return Counter()
+    return _add(cmax([goes_on, leaves]), goes_on, passes - 1)
 
 
 def _least(*bounds):

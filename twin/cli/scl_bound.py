@@ -1,0 +1,89 @@
+"""The proven bound in `ruckig-twin scl cost`: per CPU the static upper bound of one "RuckigOtg" call in the
+bounded-cost mode (twin.transpiler.cost.bound, docs/otg.md "Proven bound"), and with --bound the bound of
+every stage next to the worst measured call that ran it."""
+
+from __future__ import annotations
+
+from twin.transpiler.cost import CPUS, estimate_seconds
+from twin.transpiler.cost.bound import Itv
+from twin.transpiler.cost.bound.otg import STAGE, OtgBound
+from twin.transpiler.cost.timing import CPU_NAMES
+
+CONTINUOUS = {("typeruckiginput", "durationdiscretization"): Itv(0, 0)}
+
+
+def otg_bound(checked, dofs: int, continuous: bool) -> OtgBound:
+    return OtgBound(checked, dofs, CONTINUOUS if continuous else None)
+
+
+def premise_text(continuous: bool) -> str:
+    return ("every input with durationDiscretization = Continuous" if continuous
+            else "any input (discrete durations included)")
+
+
+def print_proven(bound: OtgBound, budget: float, cpu: str, stages: int, continuous: bool) -> None:
+    """Per CPU the proven bound at one stage per call and the largest stagesPerCycle it proves within budget;
+    then the proven bound at `stages` on `cpu`."""
+    print(f"\nproven bound per call (static analysis over the SCL, {premise_text(continuous)}; premises in "
+          f'docs/otg.md "Proven bound"):')
+    print(f"{'CPU':<18} {'bound, 1 stage [ms]':>19} {'stagesPerCycle (proven)':>23}")
+    for name in CPUS:
+        fits = bound.fitting(name, budget)
+        mark = " <" if name == cpu else ""
+        print(f"{CPU_NAMES[name]:<18} {bound.seconds(1, name) * 1e3:>19.3f} {fits or 'none':>23}{mark}")
+    if stages:
+        proven = bound.seconds(stages, cpu)
+        verdict = "fits" if proven <= budget else "is not proven to fit"
+        print(f"stagesPerCycle {stages} on {CPU_NAMES[cpu]}: proven bound {proven * 1e3:.3f} ms per call, "
+              f"{verdict} {budget * 1e3:.3f} ms")
+
+
+def stage_work(checked, stage: int, dofs: int) -> str:
+    """What stage `stage` of "RuckigCalculateStage" works on (its PARTS and GROUPS constants, docs/otg.md)."""
+    scope = checked.scopes[STAGE]
+    parts, groups = scope.vars["parts"].const, scope.vars["groups"].const
+    if stage < parts * dofs:
+        return f"step 1, axis {stage // parts}, part {stage % parts + 1}"
+    if stage == parts * dofs:
+        return "synchronization"
+    if stage <= (parts + groups) * dofs:
+        k = stage - parts * dofs - 1
+        return f"step 2, axis {k // groups}, group {k % groups + 1}"
+    return f"position limits, part {stage - (parts + groups) * dofs}"
+
+
+def measured_stage_worst(calls, cpu: str) -> dict[int, float]:
+    """{stage: worst estimate [s]} of corpus calls at one stage per call; -1: the start, -2: the takeover.
+    Call j of a calculation runs stage j - 1 (call 0 starts it, the call after the last stage takes over)."""
+    by_calc: dict[int, list] = {}
+    for c in calls:
+        if c.calculation >= 0:
+            by_calc.setdefault(c.calculation, []).append(c)
+    worst: dict[int, float] = {}
+    for seq in by_calc.values():
+        for j, c in enumerate(seq):
+            key = -1 if j == 0 else j - 1
+            worst[key] = max(worst.get(key, 0.0), estimate_seconds(c.counts, cpu))
+    return worst
+
+
+def print_stage_table(checked, bound: OtgBound, calls, cpu: str, continuous: bool) -> None:
+    """--bound: per stage the proven bound of a call at one stage per call and the worst measured one."""
+    measured = measured_stage_worst(calls, cpu)
+    n = len(bound.stages)
+    print(f"\nproven bound per stage, {bound.dofs} DoFs, one stage per call, {CPU_NAMES[cpu]} "
+          f"({premise_text(continuous)}); a call = the FB's other parts + the stage:")
+    print(f"{'stage':>5}  {'work':<34} {'stage bound [ms]':>16} {'call bound [ms]':>15} {'measured worst [ms]':>19}")
+    rows = [(-1, "start (validation, bridge, takeover state)")]
+    rows += [(s, stage_work(checked, s, bound.dofs)) for s in range(n)]
+    rows.append((n, "takeover"))
+    for s, work in rows:
+        stage = estimate_seconds(bound.stages[s], cpu) * 1e3 if 0 <= s < n else 0.0
+        seen = measured.get(s if s < n else n)
+        shown = f"{seen * 1e3:.3f}" if seen is not None else "-"
+        label = "" if s < 0 or s >= n else str(s)
+        print(f"{label:>5}  {work:<34} {stage:>16.3f} {bound.stage_call_seconds(s, cpu) * 1e3:>15.3f} {shown:>19}")
+    top = max(range(n), key=lambda s: estimate_seconds(bound.stages[s], cpu))
+    print(f"largest: stage {top} ({stage_work(checked, top, bound.dofs)}), call bound "
+          f"{bound.stage_call_seconds(top, cpu) * 1e3:.3f} ms; the FB's other parts "
+          f"{estimate_seconds(bound.rest(1), cpu) * 1e3:.3f} ms")
