@@ -1,0 +1,72 @@
+"""The proven bound of "RuckigOtg" calls (twin.transpiler.cost.bound.otg) is sound against the dynamic counter:
+no call of the `scl cost` corpus executes more operations of any class than the static bound of its call, in
+the one-call FB and in the bounded-cost mode, per call and, at one stage per call, per stage."""
+
+from __future__ import annotations
+
+import pytest
+
+from twin.cli.scl_bound import measured_stage_worst
+from twin.otg.cost_corpus import run_corpus
+from twin.transpiler.cost import estimate_seconds, instrumented_program
+from twin.transpiler.cost.bound.otg import OtgBound
+
+CASES = 10
+
+
+@pytest.fixture(scope="module")
+def checked():
+    from twin.resources import scl_sources
+
+    return instrumented_program(*map(str, scl_sources())).checked
+
+
+@pytest.fixture(scope="module")
+def bounds(checked):
+    return {n: OtgBound(checked, n) for n in (2, 4)}
+
+
+def _above(counts: dict, bound) -> dict:
+    return {k: (v, bound.get(k, 0)) for k, v in counts.items() if v > bound.get(k, 0)}
+
+
+@pytest.mark.parametrize("dofs, stages", [(4, 0), (4, 1), (4, 3), (2, 1), (2, 7)])
+def test_no_corpus_call_exceeds_its_bound_in_any_class(bounds, dofs, stages):
+    bound = bounds[dofs].counts(stages)
+    calls = run_corpus(dofs, CASES, 1, stages_per_cycle=stages, position_window=50.0 if stages == 3 else None)
+    assert calls
+    for c in calls:
+        assert not _above(c.counts, bound), (c.kind, c.case, _above(c.counts, bound))
+
+
+@pytest.mark.parametrize("dofs", [2, 4])
+def test_every_stage_call_stays_below_the_bound_of_its_stage(bounds, dofs):
+    # at one stage per call, call j of a calculation runs stage j - 1: its counts stay below the FB's other
+    # parts plus that stage's bound, class by class
+    bound = bounds[dofs]
+    calls = run_corpus(dofs, CASES, 2, stages_per_cycle=1, position_window=50.0)
+    by_calc: dict[int, list] = {}
+    for c in calls:
+        if c.calculation >= 0:
+            by_calc.setdefault(c.calculation, []).append(c)
+    for seq in by_calc.values():
+        for j, c in enumerate(seq):
+            stage = j - 1
+            limit = dict(bound.rest(1))
+            if 0 <= stage < len(bound.stages):
+                for k, v in bound.stages[stage].items():
+                    limit[k] = limit.get(k, 0) + v
+            assert not _above(c.counts, limit), (c.kind, c.case, stage, _above(c.counts, limit))
+    assert any(len(seq) == len(bound.stages) + 2 for seq in by_calc.values())   # start, every stage, takeover
+
+
+def test_the_4_axis_bound_at_one_stage_per_call_is_above_the_measured_worst(bounds):
+    # the fact reported in docs/otg.md: the proven bound of a call, not the 0.25 ms the corpus measures
+    bound = bounds[4]
+    calls = run_corpus(4, CASES, 1, stages_per_cycle=1)
+    worst = max(estimate_seconds(c.counts, "1516-3") for c in calls)
+    proven = bound.seconds(1, "1516-3")
+    assert proven >= worst
+    measured = measured_stage_worst(calls, "1516-3")
+    for stage, seen in measured.items():
+        assert bound.stage_call_seconds(stage, "1516-3") >= seen, stage
