@@ -17,15 +17,15 @@ def otg_bound(checked, dofs: int, continuous: bool) -> OtgBound:
 
 
 def premise_text(continuous: bool) -> str:
-    return ("every input with durationDiscretization = Continuous" if continuous
-            else "any input (discrete durations included)")
+    return ("for inputs with durationDiscretization = Continuous" if continuous
+            else "for any input, discrete durations included")
 
 
 def print_proven(bound: OtgBound, budget: float, cpu: str, stages: int, continuous: bool) -> None:
     """Per CPU the proven bound at one stage per call and the largest stagesPerCycle it proves within budget;
     then the proven bound at `stages` on `cpu`."""
-    print(f"\nproven bound per call (static analysis over the SCL, {premise_text(continuous)}; premises in "
-          f'docs/otg.md "Proven bound"):')
+    print(f"\nproven bound per call: static analysis of the SCL {premise_text(continuous)} (premises: "
+          f'docs/otg.md "Proven bound")')
     print(f"{'CPU':<18} {'bound, 1 stage [ms]':>19} {'stagesPerCycle (proven)':>23}")
     for name in CPUS:
         fits = bound.fitting(name, budget)
@@ -71,10 +71,10 @@ def print_stage_table(checked, bound: OtgBound, calls, cpu: str, continuous: boo
     """--bound: per stage the proven bound of a call at one stage per call and the worst measured one."""
     measured = measured_stage_worst(calls, cpu)
     n = len(bound.stages)
-    print(f"\nproven bound per stage, {bound.dofs} DoFs, one stage per call, {CPU_NAMES[cpu]} "
-          f"({premise_text(continuous)}); a call = the FB's other parts + the stage:")
+    print(f"\nproven bound per stage, {bound.dofs} DoFs, one stage per call, {CPU_NAMES[cpu]}, "
+          f"{premise_text(continuous)}; a call is the FB's other parts and the stage:")
     print(f"{'stage':>5}  {'work':<34} {'stage bound [ms]':>16} {'call bound [ms]':>15} {'measured worst [ms]':>19}")
-    rows = [(-1, "start (validation, bridge, takeover state)")]
+    rows = [(-1, "start (validation, bridge)")]
     rows += [(s, stage_work(checked, s, bound.dofs)) for s in range(n)]
     rows.append((n, "takeover"))
     for s, work in rows:

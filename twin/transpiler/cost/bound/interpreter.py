@@ -279,15 +279,15 @@ class BoundAnalysis:
             benv[key] = var
         body = _passes_cost(*self._loop_body(s.body, benv), passes)
         if var is not None and abs(k) == 1 and var.hi - var.lo < ENUMERATED_PASSES:
-            # every value at most once: the sum over the values, each pass with its value known, and the
-            # costliest pass that leaves the loop
-            each, leaves = Counter(), []
+            # every value at most once: the sum over the values, each pass with its value known; the one pass
+            # that may leave the loop instead adds at most what its leaving costs more than going on
+            each, more = Counter(), []
             for v in range(var.lo, var.hi + 1):
                 benv[key] = Itv(v, v)
                 goes_on, leave = self._loop_body(s.body, benv)
                 each = _add(each, goes_on)
-                leaves.append(leave)
-            body = cmin(body, _add(each, cmax(leaves)))
+                more.append(Counter({k: n - goes_on[k] for k, n in leave.items() if n > goes_on[k]}))
+            body = cmin(body, _add(each, cmax(more)))
         after.kill(key)
         ran = (after, _add(_add(cost, _own(s), passes + 1), body))
         if not passes:
