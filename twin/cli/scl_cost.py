@@ -146,7 +146,6 @@ def run_bounded(args, paths: tuple[str, ...], checked) -> int:
     """`scl cost --budget`: the stagesPerCycle that fits the budget per CPU and the corpus run with it on --cpu,
     then the proven bound. Exit code 1 when not even one stage per call fits the corpus on --cpu."""
     from twin.cli.scl_bound import otg_bound, print_proven
-
     from twin.otg.cost_corpus import run_corpus
 
     if not args.budget > 0.0:

@@ -7,7 +7,7 @@ A value is an `Itv` (an integer interval, a constant when lo = hi), a `Known` co
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from ... import ast as A
 from ... import types as T
@@ -23,7 +23,7 @@ class Itv(NamedTuple):
 
 
 class Known(NamedTuple):
-    value: object
+    value: Any
 
 
 class Excl(NamedTuple):

@@ -33,7 +33,7 @@ class Effects:
     def paths(self, stmts: list) -> set[str]:
         """The access paths statements (nested ones included) may write: assignment targets (the variable for
         a write through an index), FOR variables, call outputs, what callees write through in-outs."""
-        out: set[str] = set()
+        out: set = set()
         for s in walk_stmts(stmts):
             if isinstance(s, A.Assign):
                 out.add(_lvalue_path(s.target))

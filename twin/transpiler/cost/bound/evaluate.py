@@ -164,12 +164,14 @@ class Evaluator:
             r = type_range(e.ty)
             if r is None:
                 return None
+            known_los = [x for x in los if x is not None]
+            known_his = [x for x in his if x is not None]
             if name == "MIN":   # at most the least known upper end; at least the least lower end if all known
-                hi = min((h for h in his if h is not None), default=r.hi)
-                lo = min(los) if None not in los else r.lo
+                hi = min(known_his, default=r.hi)
+                lo = min(known_los) if len(known_los) == len(los) else r.lo
             else:
-                lo = max((x for x in los if x is not None), default=r.lo)
-                hi = max(his) if None not in his else r.hi
+                lo = max(known_los, default=r.lo)
+                hi = max(known_his) if len(known_his) == len(his) else r.hi
             return Itv(lo, hi)
         return None
 

@@ -16,6 +16,7 @@ its block's last line once where the counter charges it for the implicit return 
 from __future__ import annotations
 
 from collections import Counter
+from typing import NoReturn
 
 from ... import ast as A
 from ... import types as T
@@ -23,12 +24,19 @@ from ...analysis import recursive_blocks, written_roots
 from ...errors import SclSemanticError
 from ...walk import end_line, walk_expr
 from ..opcount import expression_cost, line_costs, statement_costs
+from .domain import Env, Itv, Known, hull, join, path_key
 from .effects import Effects
-from .domain import Env, Itv, Known, hull, join, path_key, type_range
 from .evaluate import Evaluator
+from .loops import (
+    array_passes,
+    counter_passes,
+    every_pass_exprs,
+    geometric_passes,
+    induction,
+    interval_passes,
+    while_array_passes,
+)
 from .refine import UNBOUNDED, constrain, constrain_compare
-from .loops import (array_passes, counter_passes, every_pass_exprs, geometric_passes, induction,
-                    interval_passes, while_array_passes)
 
 State = tuple  # (Env, Counter)
 MAX_CASES = 4            # environments a condition splits into at most
@@ -128,7 +136,7 @@ class BoundAnalysis:
             self._line_costs = line_costs(self.checked)
         return self._line_costs.get((block.loc.path, end_line(block)), Counter())
 
-    def _error(self, loc: A.Loc, message: str):
+    def _error(self, loc: A.Loc, message: str) -> NoReturn:
         lines = self._texts.get(loc.path, "").splitlines()
         source = lines[loc.line - 1] if 0 < loc.line <= len(lines) else None
         raise SclSemanticError(message, loc.path, loc.line, loc.column, source)
@@ -264,9 +272,9 @@ class BoundAnalysis:
                 cost = _add(cost, self._calls(e, env))
         start, end = self.eval.value(s.start, env), self.eval.value(s.end, env)
         step = self.eval.value(s.step, env) if s.step is not None else Itv(1, 1)
-        if not isinstance(step, Itv) or step.const in (None, 0):
+        k = step.const if isinstance(step, Itv) else None
+        if not k:
             self._error(s.loc, "no static bound for this loop (its step is not a known constant)")
-        k = step.const
         passes = _least(interval_passes(start, end, k), array_passes(every_pass_exprs(None, s.body, key), key))
         if passes is None:
             self._error(s.loc, "no static bound for this loop (its bounds are unknown and no array index "
@@ -281,12 +289,13 @@ class BoundAnalysis:
         if var is not None and abs(k) == 1 and var.hi - var.lo < ENUMERATED_PASSES:
             # every value at most once: the sum over the values, each pass with its value known; the one pass
             # that may leave the loop instead adds at most what its leaving costs more than going on
-            each, more = Counter(), []
+            each: Counter = Counter()
+            more = []
             for v in range(var.lo, var.hi + 1):
                 benv[key] = Itv(v, v)
                 goes_on, leave = self._loop_body(s.body, benv)
                 each = _add(each, goes_on)
-                more.append(Counter({k: n - goes_on[k] for k, n in leave.items() if n > goes_on[k]}))
+                more.append(Counter({c: n - goes_on[c] for c, n in leave.items() if n > goes_on[c]}))
             body = cmin(body, _add(each, cmax(more)))
         after.kill(key)
         ran = (after, _add(_add(cost, _own(s), passes + 1), body))
@@ -298,16 +307,16 @@ class BoundAnalysis:
         """The loop as two paths where its known bound side decides: no pass (the bounds cross: what the other
         side is made of is narrowed, the environment unchanged) and some passes (the bounds do not cross)."""
         written = self.effects.paths(s.body)
-        read = {path_key(x) for e in (s.start, s.end) for x in walk_expr(e)} - {None}
+        read = {p for e in (s.start, s.end) for x in walk_expr(e) if (p := path_key(x)) is not None}
         if any(r == w or r.startswith(w + ".") or w.startswith(r + ".") for r in read for w in written):
             return [ran]
         start, end = self.eval.value(s.start, env), self.eval.value(s.end, env)
         low_side, high_side = (s.start, s.end) if k > 0 else (s.end, s.start)
         low, high = (start, end) if k > 0 else (end, start)
         if isinstance(low, Itv) and low.const is not None:
-            side, c, none, some = high_side, low.const, (-UNBOUNDED, low.const - 1), (low.const, UNBOUNDED)
+            side, none, some = high_side, (-UNBOUNDED, low.const - 1), (low.const, UNBOUNDED)
         elif isinstance(high, Itv) and high.const is not None:
-            side, c, none, some = low_side, high.const, (high.const + 1, UNBOUNDED), (-UNBOUNDED, high.const)
+            side, none, some = low_side, (high.const + 1, UNBOUNDED), (-UNBOUNDED, high.const)
         else:
             return [ran]
         out = []
@@ -324,7 +333,7 @@ class BoundAnalysis:
         written = written_roots(s.body)
 
         def invariant(e):
-            return all(path_key(x) is None or path_key(x).split(".")[0] not in written
+            return all((p := path_key(x)) is None or p.split(".")[0] not in written
                        for x in walk_expr(e) if isinstance(x, (A.Name, A.Member)))
 
         passes = _least(counter_passes(s.cond, s.body, lambda e: self.eval.value(e, env), invariant),
