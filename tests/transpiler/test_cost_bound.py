@@ -218,3 +218,47 @@ def test_the_shipped_loops_get_their_documented_bounds():
     assert passes[("RuckigTrajectory.scl", 60)] == 7  # tSum[0..6]
     assert passes[("RuckigOtg.scl", 242)] == 1       # the stage loop at stagesPerCycle = 1
     assert passes[("RuckigCalculator.scl", 26)] == 2099   # doubling an LREAL: the exponent range
+
+
+GEOMETRIC = """
+FUNCTION "Doubling" : Int
+VERSION : 0.1
+   VAR_INPUT
+      x : LReal;
+   END_VAR
+   VAR_TEMP
+      s : LReal;
+   END_VAR
+BEGIN
+   #s := 1.0;
+   #Doubling := 0;
+   WHILE #s * 2.0 <= #x DO
+      #s := #s * 2.0;
+      #Doubling := #Doubling + 1;
+   END_WHILE;
+END_FUNCTION
+
+FUNCTION "Growing" : LReal
+VERSION : 0.1
+   VAR_INPUT
+      x : LReal;
+   END_VAR
+BEGIN
+   #Growing := #x;
+   WHILE #Growing >= 1.0 DO
+      #Growing := #Growing * 2.0;
+   END_WHILE;
+END_FUNCTION
+"""
+
+
+def test_a_doubling_loop_is_bounded_by_the_exponent_range_and_only_in_its_direction(tmp_path_factory):
+    ip = _program(tmp_path_factory, "geometric", GEOMETRIC)
+    analysis = BoundAnalysis(ip.checked)
+    bound = analysis.call_bound("Doubling")
+    assert max(analysis.loop_passes.values()) == 2099
+    assert ip.program.function("Doubling")(1.7976931348623157e308) == 1023   # the most passes a finite x takes
+    assert all(v <= bound[k] for k, v in _measured(ip, "Doubling", 1.7976931348623157e308).items())
+    # growing on the large side never ends for x >= 1 (+infinity >= 1.0): no bound
+    with pytest.raises(SclError, match="no static bound for this loop"):
+        analysis.call_bound("Growing")

@@ -12,11 +12,13 @@ Every rule is sound under the premises stated with it:
   hi - lo + 1 passes, because an index outside the declared bounds is a run-time error on the S7-1500
   (the programming-error OB, else STOP) and in the transpiler — the bound holds for every run without that
   error.
-- geometric: WHILE over a comparison with an LREAL v (or v times a constant) where every pass multiplies v
-  by a constant f (|f| <> 1, before any EXIT, CONTINUE or RETURN) and nothing else writes it: a finite
-  nonzero LREAL spans less than 2^2099 : 1, so after ceil(2099 / |log2 |f||) passes v is 0 or infinite and a
-  comparison with a finite value (> 0 for a shrinking v) ends the loop. Premise: the operands are finite and
-  the start value nonzero (the called block's documented preconditions).
+- geometric: WHILE over a comparison with an LREAL v (or v times a positive constant) where every pass
+  multiplies v by a constant f > 0, f <> 1 (before any EXIT, CONTINUE or RETURN), nothing else writes it, and
+  v grows (f > 1) on the small side of the comparison (`v * 2.0 <= rest`) or shrinks on the large side
+  (`v >= cycleTime`): a positive finite LREAL spans less than 2^2099 : 1, so after ceil(2099 / |log2 f|) passes
+  v is +infinity or 0 and the comparison with a finite value (> 0 for a shrinking v) is false. Premise: the
+  other side is finite (> 0 for a shrinking v) and the start value positive and finite (the called block's
+  documented preconditions).
 """
 
 from __future__ import annotations
@@ -238,20 +240,24 @@ def _indexed_keys(body: list) -> set:
 
 
 def geometric_passes(cond: A.Expr, body: list) -> int | None:
+    """The geometric rule: v grows (factor > 1) on the small side of the comparison (v < x, v * k <= x) or
+    shrinks (0 < factor < 1) on the large side (v >= x)."""
     for c in _conjuncts(cond):
         if not isinstance(c, A.Binary) or c.op not in ("<", "<=", ">", ">="):
             continue
-        for side in (c.left, c.right):
+        for side, small in ((c.left, c.op in ("<", "<=")), (c.right, c.op in (">", ">="))):
             side = _strip(side)
             if isinstance(side, A.Binary) and side.op == "*":
-                side = side.left if side.right.const is not None else side.right if side.left.const is not None \
-                    else side
+                k = side.right.const if side.right.const is not None else side.left.const
+                if not isinstance(k, float) or k <= 0.0:
+                    continue
+                side = side.left if side.right.const is not None else side.right
             key = path_key(side)
             if key is None or not (isinstance(side.ty, T.ElemType) and side.ty.kind == "real"):
                 continue
             factor = _scaling(body, key)
-            if factor is not None:
-                return math.ceil(EXPONENT_SPAN / abs(math.log2(abs(factor))))
+            if factor is not None and factor > 0.0 and (factor > 1.0) == small:
+                return math.ceil(EXPONENT_SPAN / abs(math.log2(factor)))
     return None
 
 
