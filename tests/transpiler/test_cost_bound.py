@@ -262,3 +262,59 @@ def test_a_doubling_loop_is_bounded_by_the_exponent_range_and_only_in_its_direct
     # growing on the large side never ends for x >= 1 (+infinity >= 1.0): no bound
     with pytest.raises(SclError, match="no static bound for this loop"):
         analysis.call_bound("Growing")
+
+
+ALIASED = """
+TYPE "P"
+VERSION : 0.1
+   STRUCT
+      k : Int;
+   END_STRUCT;
+END_TYPE
+
+FUNCTION "Twice" : LReal
+VERSION : 0.1
+   VAR_INPUT
+      x : LReal;
+   END_VAR
+   VAR_IN_OUT
+      a : "P";
+      b : "P";
+   END_VAR
+   VAR_TEMP
+      r : LReal;
+   END_VAR
+BEGIN
+   #a.k := 1;
+   #b.k := 5;
+   IF #a.k = 1 THEN
+      #r := #x;
+   ELSE
+      #r := SQRT(#x) + SQRT(#x + 1.0);
+   END_IF;
+   #Twice := #r;
+END_FUNCTION
+
+FUNCTION "Same" : LReal
+VERSION : 0.1
+   VAR_INPUT
+      x : LReal;
+   END_VAR
+   VAR_TEMP
+      p : "P";
+      q : "P";
+   END_VAR
+BEGIN
+   #Same := "Twice"(x := #x, a := #p, b := #p) + "Twice"(x := #x, a := #p, b := #q);
+END_FUNCTION
+"""
+
+
+def test_parameters_naming_the_same_variable_are_not_tracked(tmp_path_factory):
+    # Twice(a := p, b := p): b.k := 5 writes a.k too, the SQRT branch runs; with b := q the cheap one
+    ip = _program(tmp_path_factory, "aliased", ALIASED)
+    measured = _measured(ip, "Same", 2.0)
+    assert measured.get("sqrt") == 2
+    bound = _bound(ip, "Same")
+    assert all(v <= bound.get(k, 0) for k, v in measured.items())
+    assert bound["sqrt"] == 2   # the call with distinct variables is still known to take the cheap branch

@@ -88,10 +88,23 @@ def root_key(e: A.Expr) -> str | None:
 
 
 class Env(dict):
-    """Access path -> abstract value of one program point."""
+    """Access path -> abstract value of one program point. Paths under the variables in `untracked` (parameters
+    that may name the same variable as another parameter of the call) are never recorded."""
+
+    untracked: frozenset = frozenset()
+
+    def __setitem__(self, key: str, value) -> None:
+        if key.split(".")[0] not in self.untracked:
+            super().__setitem__(key, value)
+
+    def update(self, other=(), **kw) -> None:   # type: ignore[override]
+        for k, v in dict(other, **kw).items():
+            self[k] = v
 
     def copy(self) -> Env:
-        return Env(self)
+        out = Env(self)
+        out.untracked = self.untracked
+        return out
 
     def kill(self, key: str) -> None:
         """Forget what is known of `key` and of every path under it."""
@@ -127,6 +140,7 @@ def join(a: Env | None, b: Env | None) -> Env | None:
     if b is None:
         return a
     out = Env()
+    out.untracked = a.untracked | b.untracked
     for k, v in a.items():
         if k in b:
             h = hull(v, b[k])

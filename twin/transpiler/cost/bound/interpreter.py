@@ -22,7 +22,7 @@ from ... import ast as A
 from ... import types as T
 from ...analysis import recursive_blocks, written_roots
 from ...errors import SclSemanticError
-from ...walk import end_line, walk_expr
+from ...walk import end_line, root_name, walk_expr
 from ..opcount import expression_cost, line_costs, statement_costs
 from .domain import Env, Itv, Known, hull, join, path_key
 from .effects import Effects
@@ -39,6 +39,7 @@ from .loops import (
 from .refine import UNBOUNDED, constrain, constrain_compare
 
 State = tuple  # (Env, Counter)
+ALIASED = "#aliased"     # context key: the parameters the callee must not track
 MAX_CASES = 4            # environments a condition splits into at most
 ENUMERATED_PASSES = 64   # a FOR over at most this many values is analysed for each value
 
@@ -114,7 +115,10 @@ class BoundAnalysis:
         if memo_key not in self._memo:
             self._sinks.append([])
             self._returns.append([])
-            states = self.run(block.body, [(Env(ctx), Counter())])
+            env = Env()
+            env.untracked = ctx.pop(ALIASED, frozenset())
+            env.update(ctx)
+            states = self.run(block.body, [(env, Counter())])
             ended, returned = [c for _, c in self._sinks.pop()], self._returns.pop()
             envs = [env for env, _ in states] + returned
             values = [env.get(key) for env in envs]
@@ -353,7 +357,7 @@ class BoundAnalysis:
     def _loop_body(self, body: list, env: Env) -> tuple[Counter, Counter]:
         """(the class-wise maximum over the paths of one pass that go on: to the end or a CONTINUE, the same
         over those that leave the loop: EXIT, RETURN)."""
-        key = (id(body), _freeze(env))
+        key = (id(body), _freeze(env), env.untracked)
         if key not in self._loop_memo:
             self._sinks.append([])
             states = self.run(body, [(env.copy(), Counter())])
@@ -406,12 +410,26 @@ class BoundAnalysis:
         return self.call_value(name, self._context(call, env))
 
     def _context(self, call: A.Call, env: Env) -> dict:
+        """The known values of a call's parameters; parameters given (parts of) the same variable of which one
+        is written (an output or in-out) or passed by reference are marked ALIASED, and the callee tracks
+        nothing under them (a write through one may change the other)."""
         ctx: dict = {}
+        by_root: dict = {}
+        for p in call.target.info.params:
+            arg = call.target.args.get(p.name.lower())
+            if arg is not None and not (p.section == "VAR_INPUT" and T.is_elementary(p.type)):
+                by_root.setdefault(root_name(arg.value), []).append(p)
+        aliased = frozenset(p.name.lower() for root, ps in by_root.items() if root is not None and len(ps) > 1
+                            and any(p.section != "VAR_INPUT" for p in ps) for p in ps)
+        if aliased:
+            ctx[ALIASED] = aliased
         for p in call.target.info.params:
             arg = call.target.args.get(p.name.lower())
             if arg is None or p.section == "VAR_OUTPUT":
                 continue
             low = p.name.lower()
+            if low in aliased:
+                continue
             if T.is_elementary(p.type):
                 v = self.eval.value(arg.value, env)
                 if v is not None:
