@@ -325,6 +325,7 @@ class BoundAnalysis:
             return [ran]
         out = []
         skipped = env.copy()
+        skipped.kill(path_key(s.var) or "")   # what the variable holds after no pass is not modelled
         if constrain(self.eval, skipped, side, *none):
             out.append((skipped, _add(cost, _own(s))))
         if constrain(self.eval, ran[0], side, *some):
