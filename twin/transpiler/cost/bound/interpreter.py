@@ -5,7 +5,8 @@ A path carries an environment (what is known, domain.py) and the operations it h
 cost of each statement it runs). A statement list runs on every path; an IF or CASE runs each branch the
 known values leave possible and keeps the paths apart (up to `max_paths`, then they merge: environments
 joined, operations the class-wise maximum); a loop adds its header for every pass and one more, and the
-class-wise maximum over the paths through its body times the bound of its passes (loops.py). A call adds
+class-wise maximum over the paths through its body times the bound of its passes (loops.py), of which only
+the last can leave the loop; a FOR over few values is summed value by value. A call adds
 the callee's bound in the context of its arguments (the known values, memoised per block and context).
 The result is the class-wise maximum over the paths that end the block. A class-wise maximum is an upper
 bound in time on every CPU: the time of a call is a positive linear combination of its class counts
@@ -100,8 +101,6 @@ class BoundAnalysis:
         block = self.checked.code.get(key)
         if block is None:
             raise KeyError(f"no block {name!r}")
-        if self.checked.blocks[key].pyname in self._recursive:
-            self._error(block.name_loc, f'"{block.name}" can call itself: no static bound for its calls')
         return Counter(self._analyse(key, block, context)[0])
 
     def call_value(self, name: str, context: dict | None = None):
@@ -110,6 +109,8 @@ class BoundAnalysis:
         return self._analyse(key, self.checked.code[key], context)[1]
 
     def _analyse(self, key: str, block: A.CodeBlock, context: dict | None) -> tuple:
+        if self.checked.blocks[key].pyname in self._recursive:
+            self._error(block.name_loc, f'"{block.name}" can call itself: no static bound for its calls')
         ctx = dict(context or {})
         memo_key = (key, _freeze(Env(ctx)))
         if memo_key not in self._memo:
