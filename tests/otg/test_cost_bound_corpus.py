@@ -70,3 +70,23 @@ def test_the_4_axis_bound_at_one_stage_per_call_is_above_the_measured_worst(boun
     measured = measured_stage_worst(calls, "1516-3")
     for stage, seen in measured.items():
         assert bound.stage_call_seconds(stage, "1516-3") >= seen, stage
+
+
+def test_cli_prints_the_proven_bounds(capsys, bounds):
+    from twin.cli import main
+
+    assert main(["scl", "cost", "--cpu", "1518-4", "--dofs", "2", "--cases", "4", "--budget", "0.25e-3",
+                 "--continuous"]) == 0
+    out = capsys.readouterr().out
+    proven = out[out.index("proven bound per call"):]
+    assert "bound, 1 stage [ms]" in proven and "stagesPerCycle (proven)" in proven
+    line = next(x for x in proven.splitlines() if x.startswith("CPU 1518-4"))
+    assert line.split()[-2] == "2"   # 2 axes, continuous: two stages a call proven within 0.25 ms
+    assert main(["scl", "cost", "--cpu", "1516-3", "--dofs", "2", "--cases", "4", "--bound"]) == 0
+    out = capsys.readouterr().out
+    assert "stage bound [ms]" in out and "measured worst [ms]" in out
+    rows = [x for x in out.splitlines() if "step 2, axis 1, group 41" in x]
+    assert len(rows) == 1
+    stage = int(rows[0].split()[0])
+    assert float(rows[0].split()[-3]) == pytest.approx(
+        estimate_seconds(bounds[2].stages[stage], "1516-3") * 1e3, abs=6e-4)
