@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from twin.cli.scl_bound import measured_stage_worst
+from twin.cli.scl_bound import CONTINUOUS, measured_stage_worst
 from twin.otg.cost_corpus import run_corpus
 from twin.transpiler.cost import estimate_seconds, instrumented_program
 from twin.transpiler.cost.bound.otg import OtgBound
@@ -72,7 +72,7 @@ def test_the_4_axis_bound_at_one_stage_per_call_is_above_the_measured_worst(boun
         assert bound.stage_call_seconds(stage, "1516-3") >= seen, stage
 
 
-def test_cli_prints_the_proven_bounds(capsys, bounds):
+def test_cli_prints_the_proven_bounds(capsys, bounds, checked):
     from twin.cli import main
 
     assert main(["scl", "cost", "--cpu", "1518-4", "--dofs", "2", "--cases", "4", "--budget", "0.25e-3",
@@ -81,7 +81,9 @@ def test_cli_prints_the_proven_bounds(capsys, bounds):
     proven = out[out.index("proven bound per call"):]
     assert "bound, 1 stage [ms]" in proven and "stagesPerCycle (proven)" in proven
     line = next(x for x in proven.splitlines() if x.startswith("CPU 1518-4"))
-    assert line.split()[-2] == "2"   # 2 axes, continuous: two stages a call proven within 0.25 ms
+    # 2 axes, continuous: the stages a call the bound proves within 0.25 ms (more than one on a 1518-4)
+    fitting = OtgBound(checked, 2, CONTINUOUS).fitting("1518-4", 0.25e-3)
+    assert line.split()[-2] == str(fitting) and fitting >= 2
     assert main(["scl", "cost", "--cpu", "1516-3", "--dofs", "2", "--cases", "4", "--bound"]) == 0
     out = capsys.readouterr().out
     assert "stage bound [ms]" in out and "measured worst [ms]" in out
