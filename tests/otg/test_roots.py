@@ -265,3 +265,71 @@ def test_cube_root(program):
         y = program.call("RuckigRootsCbrt", x=x)["RET_VAL"]
         assert y == root and math.copysign(1.0, y) == math.copysign(1.0, root), x
     assert math.isnan(program.call("RuckigRootsCbrt", x=math.nan)["RET_VAL"])
+
+
+def _shrink_in_calls(program, n, l, h, coeffs, iterations):
+    """RuckigRootsShrinkStart, then RuckigRootsShrinkIterate with at most `iterations` a call until the search
+    ends: the final state and the number of calls; every call before the last used all its iterations."""
+    fl = program.call("RuckigRootsPolyEval", n=n, x=l, coeffs=coeffs)["RET_VAL"]
+    fh = program.call("RuckigRootsPolyEval", n=n, x=h, coeffs=coeffs)["RET_VAL"]
+    state = program.call("RuckigRootsShrinkStart", n=n, l=l, h=h, fl=fl, fh=fh, coeffs=coeffs)["state"]
+    calls = 0
+    while True:
+        r = program.call("RuckigRootsShrinkIterate", iterations=iterations, coeffs=coeffs, state=state)
+        state, calls = r["state"], calls + 1
+        assert r["RET_VAL"] == state.done
+        if state.done:
+            return state, calls
+        assert state.iteration == calls * iterations
+
+
+def _brackets(rng, count):
+    """Sign-changing brackets of random polynomials (those of the bit-for-bit test) and of polynomials with a
+    root of odd multiplicity 3 or 5, on which Newton converges slowly and the search takes 40-60 iterations."""
+    while count:
+        degree = rng.randint(1, 6)
+        if rng.random() < 0.5:
+            roots = [rng.uniform(-3, 3) for _ in range(degree)]
+        else:
+            roots = [rng.uniform(-3, 3)] * rng.choice((3, 5))
+            roots += [rng.uniform(-3, 3) for _ in range(rng.randint(0, 6 - len(roots)))]
+        coeffs = [float(c) for c in rng.uniform(0.1, 10) * np.poly(roots)] if len(roots) > 1 else [1.0, -roots[0]]
+        l, h = rng.choice((0.0, 1.0, rng.uniform(-4, 4))), rng.uniform(-4, 4)
+        if _poly_eval(coeffs, l) * _poly_eval(coeffs, h) < 0.0:
+            yield coeffs, l, h
+            count -= 1
+
+
+def test_a_shrink_spread_over_calls_finds_the_one_call_root_bit_for_bit(program):
+    """The search of RuckigRootsShrinkInterval in calls of 1, 7 or 43 iterations (the bounded-cost mode's
+    SHRINK_ITERATIONS): the same iterations, the same root bit for bit, in ceil(iterations / chunk) calls."""
+    rng = random.Random(16)
+    resumed = 0
+    for coeffs, l, h in _brackets(rng, 300):
+        n, array = len(coeffs), _poly_array(coeffs)
+        one_call = _shrink(program, n, l, h, array)
+        iterations = set()
+        for chunk in (1, 7, 43):
+            state, calls = _shrink_in_calls(program, n, l, h, array, chunk)
+            assert struct.pack("<d", state.rts) == struct.pack("<d", one_call), (coeffs, l, h, chunk)
+            assert calls == max(1, -(-state.iteration // chunk)), (coeffs, l, h, chunk)
+            iterations.add(state.iteration)
+        assert len(iterations) == 1 and 0 <= state.iteration <= 128
+        resumed += state.iteration > 43
+    assert resumed > 20   # searches that a stage of the bounded-cost mode really resumes
+
+
+def test_a_search_that_never_converges_ends_after_128_iterations_in_the_third_call_of_43(program):
+    """3 * 43 >= 128: a bracket step of the bounded-cost mode ends its shrink in its third stage at the latest.
+    A NaN polynomial never converges; the search returns its last iterate, as in one call."""
+    array = _poly_array([math.nan, 1.0, -1.0])
+    state = program.call("RuckigRootsShrinkStart", n=3, l=0.0, h=2.0, fl=-1.0, fh=1.0, coeffs=array)["state"]
+    progress = []
+    for _ in range(3):
+        r = program.call("RuckigRootsShrinkIterate", iterations=43, coeffs=array, state=state)
+        state = r["state"]
+        progress.append((r["RET_VAL"], state.iteration))
+    assert progress == [(False, 43), (False, 86), (True, 128)]
+    one_call = program.call("RuckigRootsShrinkInterval", n=3, l=0.0, h=2.0, fl=-1.0, fh=1.0, coeffs=array)["RET_VAL"]
+    assert struct.pack("<d", state.rts) == struct.pack("<d", one_call)
+    assert program.call("RuckigRootsShrinkIterate", iterations=43, coeffs=array, state=state)["state"].iteration == 128

@@ -24,7 +24,7 @@ def test_the_bounded_mode_fits_the_cycle_the_one_call_fb_overruns():
     one_call = twin.run_scenario(BOUNDED, otg="scl", overrides={"otg.stages_per_cycle": 0})
     assert bounded.passed and _overrun(bounded).passed and _overrun(bounded).value < 1e-3
     assert not _overrun(one_call).passed and _overrun(one_call).value > 2e-3
-    # every move starts later by the calculation's latency (140 calls for 3 axes) and ends where it did
+    # every move starts later by the calculation's latency (359 calls for 3 axes) and ends where it did
     assert len(bounded.time) > len(one_call.time)
     assert np.allclose(bounded.setpoint[-1], one_call.setpoint[-1], rtol=0.0, atol=1e-12)
 
