@@ -23,11 +23,17 @@ def _solve_quartic(program, a, b, c, d):
     return [r["roots"][i] for i in range(r["RET_VAL"])], [r["roots"][i] for i in range(4)]
 
 
+def _whole_search(program, n, l, h, fl, fh, coeffs) -> float:
+    """The root of one RuckigRootsShrinkStart and one RuckigRootsShrinkIterate of all 128 iterations."""
+    state = program.call("RuckigRootsShrinkStart", n=n, l=l, h=h, fl=fl, fh=fh, coeffs=coeffs)["state"]
+    return program.call("RuckigRootsShrinkIterate", iterations=128, coeffs=coeffs, state=state)["state"].rts
+
+
 def _shrink(program, n, l, h, coeffs):
-    """RuckigRootsShrinkInterval with the values at the bracket ends from RuckigRootsPolyEval, as its callers do."""
+    """The whole search with the values at the bracket ends from RuckigRootsPolyEval, as its callers do."""
     fl = program.call("RuckigRootsPolyEval", n=n, x=l, coeffs=coeffs)["RET_VAL"]
     fh = program.call("RuckigRootsPolyEval", n=n, x=h, coeffs=coeffs)["RET_VAL"]
-    return program.call("RuckigRootsShrinkInterval", n=n, l=l, h=h, fl=fl, fh=fh, coeffs=coeffs)["RET_VAL"]
+    return _whole_search(program, n, l, h, fl, fh, coeffs)
 
 
 def _separated(values, gap):
@@ -301,7 +307,7 @@ def _brackets(rng, count):
 
 
 def test_a_shrink_spread_over_calls_finds_the_one_call_root_bit_for_bit(program):
-    """The search of RuckigRootsShrinkInterval in calls of 1, 7 or 43 iterations (the bounded-cost mode's
+    """The search of RuckigRootsShrinkStart/Iterate in calls of 1, 7 or 43 iterations (the bounded-cost mode's
     SHRINK_ITERATIONS): the same iterations, the same root bit for bit, in ceil(iterations / chunk) calls."""
     rng = random.Random(16)
     resumed = 0
@@ -330,6 +336,6 @@ def test_a_search_that_never_converges_ends_after_128_iterations_in_the_third_ca
         state = r["state"]
         progress.append((r["RET_VAL"], state.iteration))
     assert progress == [(False, 43), (False, 86), (True, 128)]
-    one_call = program.call("RuckigRootsShrinkInterval", n=3, l=0.0, h=2.0, fl=-1.0, fh=1.0, coeffs=array)["RET_VAL"]
+    one_call = _whole_search(program, 3, 0.0, 2.0, -1.0, 1.0, array)
     assert struct.pack("<d", state.rts) == struct.pack("<d", one_call)
     assert program.call("RuckigRootsShrinkIterate", iterations=43, coeffs=array, state=state)["state"].iteration == 128

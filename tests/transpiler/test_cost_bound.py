@@ -207,13 +207,15 @@ def test_an_unbounded_loop_is_a_located_error(tmp_path_factory):
 
 
 def test_the_shipped_loops_get_their_documented_bounds():
-    from twin.resources import scl_sources
+    from twin.resources import scl_dir, scl_sources
     from twin.transpiler.cost.bound.otg import OtgBound
 
     ip = instrumented_program(*map(str, scl_sources()))
     bound = OtgBound(ip.checked, 4)   # stagesPerCycle = 1 and every stage
     passes = {(loc.path.rsplit("/", 1)[-1], loc.line): n for loc, n in bound.analysis.loop_passes.items()}
-    assert passes[("RuckigRoots.scl", 632)] == 128   # RuckigRootsShrinkInterval: MAX_ITERATIONS
+    roots = (scl_dir() / "RuckigRoots.scl").read_text().splitlines()
+    shrink = next(i for i, line in enumerate(roots, 1) if "FOR #k := 1 TO #iterations DO" in line)
+    assert passes[("RuckigRoots.scl", shrink)] == 43   # RuckigRootsShrinkIterate in a stage: SHRINK_ITERATIONS
     assert passes[("RuckigRoots.scl", 79)] == 3      # insertion: i starts at count <= 3 (4 candidates)
     assert passes[("RuckigTrajectory.scl", 60)] == 7  # tSum[0..6]
     assert passes[("RuckigOtg.scl", 242)] == 1       # the stage loop at stagesPerCycle = 1
