@@ -191,7 +191,8 @@ def _calculation_calls(slots: int, stages_per_cycle: int) -> int:
 
 
 def _slots(paths: tuple[str, ...], dofs: int) -> int:
-    """Stages of a bounded calculation: the start, those of "RuckigCalculateStage" and the takeover."""
+    """Slots of a bounded calculation: the start, the stages of "RuckigCalculateStage", the extrema and the
+    takeover."""
     from twin.transpiler import load_program
 
-    return load_program(*paths).call("RuckigCalculateStageCount", n=dofs)["RET_VAL"] + 2
+    return load_program(*paths).call("RuckigCalculateStageCount", n=dofs)["RET_VAL"] + 3
