@@ -41,8 +41,8 @@ def test_no_corpus_call_exceeds_its_bound_in_any_class(bounds, dofs, stages):
 
 @pytest.mark.parametrize("dofs", [2, 4])
 def test_every_stage_call_stays_below_the_bound_of_its_stage(bounds, dofs):
-    # at one stage per call, call j of a calculation runs stage j - 1: its counts stay below the FB's other
-    # parts plus that stage's bound, class by class
+    # at one stage per call, call j of a calculation finds #stage = j - 1 (after the stages: the extrema, the
+    # takeover): its counts stay below the bound of a call entered with that stage, class by class
     bound = bounds[dofs]
     calls = run_corpus(dofs, CASES, 2, stages_per_cycle=1, position_window=50.0)
     by_calc: dict[int, list] = {}
@@ -52,12 +52,9 @@ def test_every_stage_call_stays_below_the_bound_of_its_stage(bounds, dofs):
     for seq in by_calc.values():
         for j, c in enumerate(seq):
             stage = j - 1
-            limit = dict(bound.rest(1))
-            if 0 <= stage < len(bound.stages):
-                for k, v in bound.stages[stage].items():
-                    limit[k] = limit.get(k, 0) + v
+            limit = bound.stage_call(stage)
             assert not _above(c.counts, limit), (c.kind, c.case, stage, _above(c.counts, limit))
-    assert any(len(seq) == len(bound.stages) + 2 for seq in by_calc.values())   # start, every stage, takeover
+    assert any(len(seq) == len(bound.stages) + 3 for seq in by_calc.values())   # start, stages, extrema, takeover
 
 
 def test_the_4_axis_bound_at_one_stage_per_call_is_above_the_measured_worst(bounds):

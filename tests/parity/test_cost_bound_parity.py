@@ -59,11 +59,8 @@ def test_no_call_over_the_parity_categories_exceeds_its_bound(ip):
             calls = _calculation(ip, case, stages)
             for j, counts in enumerate(calls):
                 assert not _above(counts, limit), (category, stages, j, _above(counts, limit))
-                if stages == 1:   # call j runs stage j - 1
-                    per = dict(bound.rest(1))
-                    if 0 <= j - 1 < len(bound.stages):
-                        for k, v in bound.stages[j - 1].items():
-                            per[k] = per.get(k, 0) + v
+                if stages == 1:   # call j finds #stage = j - 1
+                    per = bound.stage_call(j - 1)
                     assert not _above(counts, per), (category, j - 1, _above(counts, per))
                     stage_calls += 1
     assert stage_calls > CASES * 40   # every case reaches its takeover or an error after some stages

@@ -218,7 +218,9 @@ def test_the_shipped_loops_get_their_documented_bounds():
     assert passes[("RuckigRoots.scl", shrink)] == 43   # RuckigRootsShrinkIterate in a stage: SHRINK_ITERATIONS
     assert passes[("RuckigRoots.scl", 79)] == 3      # insertion: i starts at count <= 3 (4 candidates)
     assert passes[("RuckigTrajectory.scl", 60)] == 7  # tSum[0..6]
-    assert passes[("RuckigOtg.scl", 242)] == 1       # the stage loop at stagesPerCycle = 1
+    otg = (scl_dir() / "RuckigOtg.scl").read_text().splitlines()
+    slots = next(i for i, line in enumerate(otg, 1) if "FOR #slot := 1 TO #stagesPerCycle DO" in line)
+    assert passes[("RuckigOtg.scl", slots)] == 1     # the slot loop at stagesPerCycle = 1
     assert passes[("RuckigCalculator.scl", 26)] == 2099   # doubling an LREAL: the exponent range
 
 

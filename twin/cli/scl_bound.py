@@ -53,8 +53,8 @@ def stage_work(checked, stage: int, dofs: int) -> str:
 
 
 def measured_stage_worst(calls, cpu: str) -> dict[int, float]:
-    """{stage: worst estimate [s]} of corpus calls at one stage per call; -1: the start, -2: the takeover.
-    Call j of a calculation runs stage j - 1 (call 0 starts it, the call after the last stage takes over)."""
+    """{stage: worst estimate [s]} of corpus calls at one stage per call; -1: the start. Call j of a calculation
+    finds #stage = j - 1 (call 0 starts it; after the stages come the extrema and the takeover)."""
     by_calc: dict[int, list] = {}
     for c in calls:
         if c.calculation >= 0:
@@ -68,22 +68,23 @@ def measured_stage_worst(calls, cpu: str) -> dict[int, float]:
 
 
 def print_stage_table(checked, bound: OtgBound, calls, cpu: str, continuous: bool) -> None:
-    """--bound: per stage the proven bound of a call at one stage per call and the worst measured one."""
+    """--bound: per slot the proven bound of a call at one stage per call and the worst measured one."""
     measured = measured_stage_worst(calls, cpu)
     n = len(bound.stages)
     print(f"\nproven bound per stage, {bound.dofs} DoFs, one stage per call, {CPU_NAMES[cpu]}, "
-          f"{premise_text(continuous)}; a call is the FB's other parts and the stage:")
+          f"{premise_text(continuous)}; a call is the FB's per-call part and its slot (or a start):")
     print(f"{'stage':>5}  {'work':<34} {'stage bound [ms]':>16} {'call bound [ms]':>15} {'measured worst [ms]':>19}")
     rows = [(-1, "start (validation, bridge)")]
     rows += [(s, stage_work(checked, s, bound.dofs)) for s in range(n)]
-    rows.append((n, "takeover"))
+    rows += [(n, "extrema of the new trajectory"), (n + 1, "takeover")]
     for s, work in rows:
         stage = estimate_seconds(bound.stages[s], cpu) * 1e3 if 0 <= s < n else 0.0
-        seen = measured.get(s if s < n else n)
+        seen = measured.get(s)
         shown = f"{seen * 1e3:.3f}" if seen is not None else "-"
-        label = "" if s < 0 or s >= n else str(s)
+        label = "" if s < 0 else str(s)
         print(f"{label:>5}  {work:<34} {stage:>16.3f} {bound.stage_call_seconds(s, cpu) * 1e3:>15.3f} {shown:>19}")
     top = max(range(n), key=lambda s: estimate_seconds(bound.stages[s], cpu))
-    print(f"largest: stage {top} ({stage_work(checked, top, bound.dofs)}), call bound "
-          f"{bound.stage_call_seconds(top, cpu) * 1e3:.3f} ms; the FB's other parts "
-          f"{estimate_seconds(bound.rest(1), cpu) * 1e3:.3f} ms")
+    worst = max(range(n + 2), key=lambda s: bound.stage_call_seconds(s, cpu))
+    print(f"largest stage: {top} ({stage_work(checked, top, bound.dofs)}) {estimate_seconds(bound.stages[top], cpu) * 1e3:.3f}"
+          f" ms; proven bound of a call at one stage per call {bound.seconds(1, cpu) * 1e3:.3f} ms (#stage {worst}"
+          f" at its start)")

@@ -91,6 +91,7 @@ class BoundAnalysis:
         self._loop_memo: dict = {}
         self._sinks: list[list] = []   # (leaves the loop, cost) of the paths that left the block or loop body
         self._returns: list[list[Env]] = []     # environments at the RETURNs of the block analysed
+        self._exits: list[list | None] = []    # the paths that leave a loop run as its single pass (None: another)
         self._recursive = {checked.blocks[k].pyname for k in checked.code} & recursive_blocks(checked)
         self._texts = {f.path: f.text for f in checked.files}
         self._line_costs: dict | None = None
@@ -116,11 +117,13 @@ class BoundAnalysis:
         if memo_key not in self._memo:
             self._sinks.append([])
             self._returns.append([])
+            self._exits.append(None)
             env = Env()
             env.untracked = ctx.pop(ALIASED, frozenset())
             env.update(ctx)
             states = self.run(block.body, [(env, Counter())])
             ended, returned = [c for _, c in self._sinks.pop()], self._returns.pop()
+            self._exits.pop()
             envs = [env for env, _ in states] + returned
             values = [env.get(key) for env in envs]
             value = None if not values or None in values else values[0]
@@ -170,6 +173,11 @@ class BoundAnalysis:
         own = _own(s)
         if isinstance(s, (A.Return, A.Exit, A.Continue)):
             leaves = not isinstance(s, A.Continue)
+            if self._exits[-1] is not None:   # a single pass: the path goes on after the loop
+                self._exits[-1].extend((env, _add(c, own)) for env, c in states)
+                if isinstance(s, A.Return):
+                    self._returns[-1].extend(env for env, _ in states)
+                return []
             self._sinks[-1].extend((leaves, _add(c, own)) for _, c in states)
             if isinstance(s, A.Return):
                 self._returns[-1].extend(env for env, _ in states)
@@ -285,6 +293,8 @@ class BoundAnalysis:
             self._error(s.loc, "no static bound for this loop (its bounds are unknown and no array index "
                                "bounds its variable)")
         self._note(s, passes)
+        if _one_pass(start, end, k):
+            return self._single_pass(s, key, start.const, env, cost)
         benv, after = self._loop_envs(env, s.body, passes)
         benv.kill(key)
         var = _for_range(start, end, k, passes)
@@ -307,6 +317,20 @@ class BoundAnalysis:
         if not passes:
             return [(env, _add(cost, _own(s)))]
         return self._split_passes(s, k, env, after, ran, cost)
+
+    def _single_pass(self, s: A.For, key: str, value: int, env: Env, cost: Counter) -> list:
+        """A FOR that runs exactly once: its body on the paths themselves (what they know kept apart), the
+        paths that leave it by EXIT, CONTINUE or RETURN going on after it (a RETURN there: more than it
+        costs, and its environment also one of the block's returns)."""
+        inside = env.copy()
+        inside.kill(key)
+        inside[key] = Itv(value, value)
+        self._exits.append([])
+        states = self.run(s.body, [(inside, _add(cost, _own(s), 2))])
+        out = states + self._exits.pop()
+        for e, _ in out:
+            e.kill(key)
+        return self._merge(out)
 
     def _split_passes(self, s: A.For, k: int, env: Env, after: Env, ran: State, cost: Counter) -> list:
         """The loop as two paths where its known bound side decides: no pass (the bounds cross: what the other
@@ -362,8 +386,10 @@ class BoundAnalysis:
         key = (id(body), _freeze(env), env.untracked)
         if key not in self._loop_memo:
             self._sinks.append([])
+            self._exits.append(None)
             states = self.run(body, [(env.copy(), Counter())])
             ended = self._sinks.pop()
+            self._exits.pop()
             self._loop_memo[key] = (cmax([c for _, c in states] + [c for leaves, c in ended if not leaves]),
                                     cmax([c for leaves, c in ended if leaves]))
         return self._loop_memo[key]
@@ -474,6 +500,12 @@ def _for_range(start, end, k: int, passes: int) -> Itv | None:
         if isinstance(start, Itv):
             lo = max(lo if lo is not None else start.lo + (passes - 1) * k, start.lo + (passes - 1) * k)
     return Itv(lo, hi) if lo is not None and hi is not None and lo <= hi else None
+
+
+def _one_pass(start, end, k: int) -> bool:
+    """The FOR bounds are known constants that give exactly one pass."""
+    return (isinstance(start, Itv) and isinstance(end, Itv) and start.const is not None
+            and end.const is not None and start.const == end.const)
 
 
 def _passes_cost(goes_on: Counter, leaves: Counter, passes: int) -> Counter:

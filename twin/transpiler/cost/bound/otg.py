@@ -1,16 +1,19 @@
 """The proven bound of one call of FB "RuckigOtg" (docs/otg.md, "Proven bound").
 
 `OtgBound(checked, dofs)` analyses the FB with every nDofs = dofs (premise: the FB serves that many axes;
-every "typeRuckigInput" and "typeRuckigTrajectory" it holds has that nDofs):
-- `rest(S)`: the FB call with stagesPerCycle = S, its calls of "RuckigCalculateStage" counting only the
-  call itself: the per-call part, the start of a calculation, the stage loop, the takeover with the
-  extrema, the error stop;
-- `stages[s]`: "RuckigCalculateStage" with stage = s (s = 0 .. count-1), in the context the FB calls it in.
-A call runs at most S passes of its stage loop (the loop's counter rule), each with the next stage index (the
-FB sets #stage to 0 at the start of a calculation and adds 1 after each stage; premise: nothing else writes
-the instance's #stage), so it runs the stages of some window s0 .. s0+S-1 (those at or beyond count run
-none): `seconds(S, cpu)` = rest(S) + the largest window on that CPU. Analysing the FB with the stages inline
-(the stage index unknown) is sound too but takes the worst stage S times.
+every "typeRuckigInput" and "typeRuckigTrajectory" it holds has that nDofs). A call of the bounded-cost mode
+runs at most S slots, each one of: the start, stage #stage of "RuckigCalculateStage", the extrema (#stage =
+count), the takeover (#stage = count + 1); a slot that ends the calculation concludes it in the same pass
+("RuckigOtgConclude": the takeover, or the error stop).
+- `entry[s]`: the FB call with stagesPerCycle = 1 and the instance's #stage = s at its start (s = 0 .. count + 1),
+  everything analysed inline: the start (possible in every call), or the slot of stage s with its conclusion
+  only where that stage can fail (its status is known STATUS_DONE otherwise). Premise: nothing but the FB
+  writes #stage; it sets 0 at a start and adds 1 per stage and at the extrema, so a call that finds the
+  calculation running enters with #stage in 0 .. count + 1. `seconds(1, cpu)` is the largest entry.
+- S > 1: `rest(S)`, the FB call with its calls of "RuckigCalculateStage" counting only the call itself (every
+  pass of the slot loop may be the start, a stage call, the extrema or the takeover, with a conclusion), plus
+  `stages[s]` ("RuckigCalculateStage" with stage = s, in the context the FB calls it in) summed over the worst
+  window of S consecutive stages (the slot loop's passes run consecutive stages).
 """
 
 from __future__ import annotations
@@ -38,7 +41,8 @@ class OtgBound:
 
     def __init__(self, checked, dofs: int, premises: dict | None = None):
         self.dofs = dofs
-        self.analysis = BoundAnalysis(checked, {**dof_premises(checked, dofs), **(premises or {})}, stubs=(STAGE,))
+        every = {**dof_premises(checked, dofs), **(premises or {})}
+        self.analysis = BoundAnalysis(checked, every, stubs=(STAGE,))
         self._rest: dict[int, Counter] = {}
         self.rest(1)
         calls = self.analysis.stub_contexts.get(STAGE, [])
@@ -47,6 +51,9 @@ class OtgBound:
             raise ValueError(f'"RuckigOtg" calls no "RuckigCalculateStage" of a known count for {dofs} DoFs')
         common = _common(calls)
         self.stages = [self.analysis.call_bound(STAGE, {**common, "stage": Itv(s, s)}) for s in range(count.const)]
+        inline = BoundAnalysis(checked, every)
+        one = {"stagespercycle": Itv(1, 1)}
+        self.entry = [inline.call_bound(OTG, {**one, "stage": Itv(s, s)}) for s in range(count.const + 2)]
 
     def rest(self, stages_per_cycle: int) -> Counter:
         """The FB call with stagesPerCycle = stages_per_cycle, without the bodies of its stages."""
@@ -71,6 +78,8 @@ class OtgBound:
     def seconds(self, stages_per_cycle: int, cpu: str) -> float:
         """The bound of one call [s] on `cpu` (the time is linear in the counts: a window's time is the sum of
         its stages' times)."""
+        if stages_per_cycle == 1:
+            return max(estimate_seconds(c, cpu) for c in self.entry)
         times = [estimate_seconds(c, cpu) for c in self.stages]
         s, window = max(stages_per_cycle, 0), 0.0
         running = sum(times[:s])
@@ -82,19 +91,26 @@ class OtgBound:
 
     def counts(self, stages_per_cycle: int) -> Counter:
         """A bound {class: count} of one call, valid on every CPU (the class-wise maximum of the windows)."""
+        if stages_per_cycle == 1:
+            return cmax(self.entry)
         out = Counter(self.rest(stages_per_cycle))
         out.update(cmax(self.windows(stages_per_cycle)))
         return out
 
+    def stage_call(self, stage: int) -> Counter:
+        """The bound of a call at one stage per call that finds #stage = `stage` (count: the extrema, count + 1:
+        the takeover; -1: a start, which every entry bounds)."""
+        return self.entry[stage if 0 <= stage < len(self.entry) else -1]
+
     def stage_call_seconds(self, stage: int, cpu: str) -> float:
-        """The bound [s] of a call at one stage per call that runs stage `stage` (-1: none)."""
-        extra = estimate_seconds(self.stages[stage], cpu) if 0 <= stage < len(self.stages) else 0.0
-        return estimate_seconds(self.rest(1), cpu) + extra
+        """`stage_call` [s] on `cpu`."""
+        return estimate_seconds(self.stage_call(stage), cpu)
 
     def fitting(self, cpu: str, budget: float) -> int:
-        """The largest stagesPerCycle (1 .. all stages + 2) whose proven bound fits `budget` [s]; 0: none."""
+        """The largest stagesPerCycle (1 .. all slots: the stages + 3) whose proven bound fits `budget` [s]; 0:
+        none."""
         best = 0
-        for s in range(1, len(self.stages) + 3):
+        for s in range(1, len(self.stages) + 4):
             if self.seconds(s, cpu) > budget:
                 break
             best = s
