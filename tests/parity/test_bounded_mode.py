@@ -25,7 +25,7 @@ def test_bounded_calculations_take_over_with_ruckigs_plan_from_the_takeover_stat
     assert {o.scenario for o in outcomes if o.followed} == set(parity_bounded.SCENARIOS)
     assert stats["error"] > 0 and stats["followed calls"] > 20 * CASES
     latencies = {o.latency for o in outcomes if o.takeover}
-    assert 1 in latencies and max(latencies) == 126 * 4 + 6
+    assert 1 in latencies and max(latencies) == 131 * 4 + 7
 
 
 def test_every_stage_fits_a_quarter_millisecond_on_a_1516_3_over_the_parity_categories():

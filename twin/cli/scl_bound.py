@@ -44,12 +44,12 @@ def stage_work(checked, stage: int, dofs: int) -> str:
     parts, groups = scope.vars["parts"].const, scope.vars["groups"].const
     if stage < parts * dofs:
         return f"step 1, axis {stage // parts}, part {stage % parts + 1}"
-    if stage == parts * dofs:
-        return "synchronization"
-    if stage <= (parts + groups) * dofs:
-        k = stage - parts * dofs - 1
+    if stage <= parts * dofs + 1:
+        return f"synchronization, part {stage - parts * dofs + 1}"
+    if stage <= (parts + groups) * dofs + 1:
+        k = stage - parts * dofs - 2
         return f"step 2, axis {k // groups}, group {k % groups + 1}"
-    return f"position limits, part {stage - (parts + groups) * dofs}"
+    return f"position limits, part {stage - (parts + groups) * dofs - 1}"
 
 
 def measured_stage_worst(calls, cpu: str) -> dict[int, float]:
