@@ -17,7 +17,7 @@ CASES = 240
 
 
 def test_bounded_calculations_take_over_with_ruckigs_plan_from_the_takeover_state():
-    outcomes, stats = parity_bounded.run(parity_bounded.BoundedRunner(), CASES, seed=20261224)
+    outcomes, stats = parity_bounded.run(parity_bounded.BoundedRunner(), CASES, seed=20261225)   # one with an error
     failures = [parity_bounded.describe(o) for o in outcomes if o.failures]
     print(f"\n{CASES} bounded calculations: {stats}")
     assert not failures, "\n".join(failures[:10])
@@ -55,7 +55,7 @@ def test_the_bounded_mode_is_bit_identical_on_both_backends():
             fb.run()
             raw.enable, raw.cycleTime, raw.stagesPerCycle = True, float(case["dt"]), stages
             trace = []
-            for call in range(720):   # a calculation of 4 DoFs takes up to 477 calls, after a retarget up to 240
+            for call in range(720):   # a calculation of 4 DoFs takes up to 531 calls, after a retarget up to 240
                 if call == retarget:
                     raw.input.targetPosition[0] = raw.input.targetPosition[0] + 1.0
                 fb.run()
@@ -69,23 +69,37 @@ def test_the_bounded_mode_is_bit_identical_on_both_backends():
         assert state(raws[0], instance) == state(raws[1], instance), case
 
 
-# Cases whose step 2 has a shrink of more than 43 iterations (SHRINK_ITERATIONS of RuckigPositionThirdStep2Vel):
-# found by parity_multi.draw (seed 7, case 1282; seed 23, case 2796).
+# Cases whose step 2 has a shrink of more than 43 iterations (SHRINK_ITERATIONS of RuckigPositionThirdStep2Vel)
+# at one stage per call from the stop bridge of the start scenario (131n + 7 slots): found by parity_multi.draw
+# (seed 7, case 517: a UDDU root; seed 7, case 1426: a UDUD root; seed 31, case 1796: a UDUD extremum).
 RESUMED = (
-    {'category': 'integer', 'n': 4, 'dt': 0.004, 'sync': 0, 'per_dof_sync': None, 'interface': 0,
-     'per_dof_interface': None, 'enabled': [True, True, True, True], 'minimum_duration': None, 'discrete': False,
-     'v_min': None, 'a_min': None, 'p0': [0.0, 0.0, -1.0, 0.0], 'v0': [-1.0, -1.0, 1.0, 0.0],
-     'a0': [1.0, 0.0, 0.0, -1.0], 'pf': [0.0, -1.0, 1.0, 0.0], 'vf': [-1.0, 0.0, 1.0, 1.0],
-     'af': [1.0, 0.0, 1.0, 1.0], 'v_max': [3.0, 1.0, 2.0, 2.0], 'a_max': [2.0, 2.0, 2.0, 3.0],
-     'j_max': [1.0, 1.0, 1.0, 1.0]},
-    {'category': 'beyond-limits', 'n': 3, 'dt': 0.004, 'sync': 2, 'per_dof_sync': None, 'interface': 0,
+    {'category': 'enabled', 'n': 3, 'dt': 0.001, 'sync': 2, 'per_dof_sync': None, 'interface': 0,
+     'per_dof_interface': None, 'enabled': [True, False, True], 'minimum_duration': None, 'discrete': False,
+     'v_min': None, 'a_min': None, 'p0': [2.9820292624603386, -3.257314363634339, 4.074137098770791],
+     'v0': [-0.2700067547847071, 0.0, -1.3761676753128418],
+     'a0': [-0.9278417253023049, 0.8468070486627712, -0.6215001888748284],
+     'pf': [2.858755730340961, 2.7286409141027375, -6.215345403426366], 'vf': [0.0, 0.0, 0.4752051159427879],
+     'af': [0.0, 0.3341491574228911, -0.011873481891395633],
+     'v_max': [13.410146048235896, 3.8881142604067604, 11.24874073451671],
+     'a_max': [2.502136020348816, 6.485172227459776, 0.5918513504894374],
+     'j_max': [6.758520448415789, 7.3562894957359966, 8.912088339991136]},
+    {'category': 'integer', 'n': 3, 'dt': 0.001, 'sync': 2, 'per_dof_sync': None, 'interface': 0,
      'per_dof_interface': None, 'enabled': [True, True, True], 'minimum_duration': None, 'discrete': False,
-     'v_min': None, 'a_min': None, 'p0': [3.4906497153757265, -4.366559250016543, -3.0920789014409484],
-     'v0': [-0.647877953923528, 0.0, 8.732336266849298], 'a0': [16.005139205460836, -40.17819251643824, 22.39947829863547],
-     'pf': [-7.602268516567134, 1.1060615432952943, 0.031320718903780555], 'vf': [-0.9930136946159243, 0.0, -0.556506195476794],
-     'af': [0.0, 0.0, 0.0], 'v_max': [6.908610741422138, 12.194775603554122, 3.083579796254021],
-     'a_max': [13.714259169076039, 13.453305690924648, 13.780342219833418],
-     'j_max': [10.52793536862368, 0.8577785754848916, 3.0767109622152953]},
+     'v_min': None, 'a_min': None, 'p0': [0.0, 1.0, -1.0], 'v0': [-1.0, -1.0, 0.0], 'a0': [-1.0, 0.0, -1.0],
+     'pf': [0.0, 0.0, 1.0], 'vf': [0.0, 0.0, -1.0], 'af': [-1.0, 0.0, 1.0], 'v_max': [1.0, 2.0, 2.0],
+     'a_max': [3.0, 2.0, 3.0], 'j_max': [2.0, 1.0, 1.0]},
+    {'category': 'minimum-duration', 'n': 4, 'dt': 0.001, 'sync': 2, 'per_dof_sync': None, 'interface': 0,
+     'per_dof_interface': None, 'enabled': [True, True, True, True], 'minimum_duration': 11.014586842191203,
+     'discrete': False, 'v_min': None, 'a_min': None,
+     'p0': [6.031396145826728, -2.9974150133187574, 1.2148925424306447, -4.785485274017585],
+     'v0': [-0.5109905723660126, 0.0, 0.0, 0.13367243661947967],
+     'a0': [0.04782984523651436, 0.8121662481692399, 0.29774092558526183, -0.9823318640863485],
+     'pf': [1.3226558450047483, 0.4231703065674444, 0.14273463625144953, -0.04379280096845448],
+     'vf': [-1.2422692098980637, 0.19210855572248992, 0.0, -0.07347340524540234],
+     'af': [0.0, -1.213596872292064, 0.0, 0.3329033604864918],
+     'v_max': [11.788760261981391, 5.440731732497307, 10.535919548944278, 10.329936043167956],
+     'a_max': [2.5042155875825984, 15.484134135978113, 10.323097197586774, 2.41906253633909],
+     'j_max': [11.260673627273011, 2.7995455493083385, 1.1573312283125998, 5.2629237276297705]},
 )
 
 

@@ -112,6 +112,33 @@ VERSION : 0.1
 BEGIN
    #Caller := "Pick"(part := 1, x := #x);
 END_FUNCTION
+FUNCTION "OnePass" : LReal
+VERSION : 0.1
+   VAR_INPUT
+      x : LReal;
+      k : Int;
+      passes : Int;
+   END_VAR
+   VAR_TEMP
+      i : Int;
+      light : Bool;
+      s : LReal;
+   END_VAR
+BEGIN
+   #s := #x;
+   #light := FALSE;
+   FOR #i := 1 TO #passes DO
+      IF #k = 0 THEN
+         #s := SQRT(#x);
+         #light := TRUE;
+         EXIT;
+      END_IF;
+   END_FOR;
+   IF NOT #light THEN
+      #s := SQRT(#s + 1.0);
+   END_IF;
+   #OnePass := #s;
+END_FUNCTION
 """
 
 UNBOUNDED = """
@@ -195,6 +222,17 @@ def test_a_constant_argument_picks_the_case_branch_in_the_callee(ip):
     assert _bound(ip, "Pick")["sqrt"] == 3
     every = cmax([_measured(ip, "Pick", part, 2.0) for part in (1, 2, 3)])
     assert _bound(ip, "Pick") == _plus({k: v for k, v in every.items() if v}, labels)
+
+
+def test_a_for_loop_of_one_pass_keeps_its_paths_apart(ip):
+    # passes = 1: the path that takes the SQRT in the loop leaves it knowing light, so the one after the loop is
+    # not for it; each path runs one SQRT, as measured. With passes unknown (at most 1 here by its interval) the
+    # loop forgets light and the bound adds both
+    one = {"passes": Itv(1, 1)}
+    inside, after = _measured(ip, "OnePass", 4.0, 0, 1), _measured(ip, "OnePass", 4.0, 1, 1)
+    assert inside["sqrt"] == after["sqrt"] == 1
+    assert _bound(ip, "OnePass", one) == {k: v for k, v in cmax([inside, after]).items() if v}
+    assert _bound(ip, "OnePass", {"passes": Itv(0, 1)})["sqrt"] == 2
 
 
 def test_an_unbounded_loop_is_a_located_error(tmp_path_factory):

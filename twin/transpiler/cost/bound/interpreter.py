@@ -325,9 +325,11 @@ class BoundAnalysis:
         inside = env.copy()
         inside.kill(key)
         inside[key] = Itv(value, value)
-        self._exits.append([])
+        left: list = []
+        self._exits.append(left)
         states = self.run(s.body, [(inside, _add(cost, _own(s), 2))])
-        out = states + self._exits.pop()
+        self._exits.pop()
+        out = states + left
         for e, _ in out:
             e.kill(key)
         return self._merge(out)
