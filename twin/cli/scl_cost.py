@@ -154,7 +154,7 @@ def run_bounded(args, paths: tuple[str, ...], checked) -> int:
     most = _slots(paths, args.dofs)
     one = run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=1)
     print(f"RuckigOtg bounded-cost mode, {args.dofs} DoFs, budget {args.budget * 1e3:.3f} ms per call: "
-          f"{args.cases} corpus cases (seed {args.seed}), {most} stages per calculation")
+          f"{args.cases} corpus cases (seed {args.seed}), {most} slots per calculation")
     print(f"{'CPU':<18} {'worst call, 1 stage [ms]':>24} {'stagesPerCycle (est.)':>21} {'latency [cycles]':>16}")
     fitting = {}
     for cpu in CPUS:
