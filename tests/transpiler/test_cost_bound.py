@@ -112,6 +112,33 @@ VERSION : 0.1
 BEGIN
    #Caller := "Pick"(part := 1, x := #x);
 END_FUNCTION
+FUNCTION "OnePass" : LReal
+VERSION : 0.1
+   VAR_INPUT
+      x : LReal;
+      k : Int;
+      passes : Int;
+   END_VAR
+   VAR_TEMP
+      i : Int;
+      light : Bool;
+      s : LReal;
+   END_VAR
+BEGIN
+   #s := #x;
+   #light := FALSE;
+   FOR #i := 1 TO #passes DO
+      IF #k = 0 THEN
+         #s := SQRT(#x);
+         #light := TRUE;
+         EXIT;
+      END_IF;
+   END_FOR;
+   IF NOT #light THEN
+      #s := SQRT(#s + 1.0);
+   END_IF;
+   #OnePass := #s;
+END_FUNCTION
 """
 
 UNBOUNDED = """
@@ -197,6 +224,17 @@ def test_a_constant_argument_picks_the_case_branch_in_the_callee(ip):
     assert _bound(ip, "Pick") == _plus({k: v for k, v in every.items() if v}, labels)
 
 
+def test_a_for_loop_of_one_pass_keeps_its_paths_apart(ip):
+    # passes = 1: the path that takes the SQRT in the loop leaves it knowing light, so the one after the loop is
+    # not for it; each path runs one SQRT, as measured. With passes unknown (at most 1 here by its interval) the
+    # loop forgets light and the bound adds both
+    one = {"passes": Itv(1, 1)}
+    inside, after = _measured(ip, "OnePass", 4.0, 0, 1), _measured(ip, "OnePass", 4.0, 1, 1)
+    assert inside["sqrt"] == after["sqrt"] == 1
+    assert _bound(ip, "OnePass", one) == {k: v for k, v in cmax([inside, after]).items() if v}
+    assert _bound(ip, "OnePass", {"passes": Itv(0, 1)})["sqrt"] == 2
+
+
 def test_an_unbounded_loop_is_a_located_error(tmp_path_factory):
     forever = _program(tmp_path_factory, "forever", UNBOUNDED)
     with pytest.raises(SclError) as err:
@@ -218,7 +256,9 @@ def test_the_shipped_loops_get_their_documented_bounds():
     assert passes[("RuckigRoots.scl", shrink)] == 43   # RuckigRootsShrinkIterate in a stage: SHRINK_ITERATIONS
     assert passes[("RuckigRoots.scl", 79)] == 3      # insertion: i starts at count <= 3 (4 candidates)
     assert passes[("RuckigTrajectory.scl", 60)] == 7  # tSum[0..6]
-    assert passes[("RuckigOtg.scl", 242)] == 1       # the stage loop at stagesPerCycle = 1
+    otg = (scl_dir() / "RuckigOtg.scl").read_text().splitlines()
+    slots = next(i for i, line in enumerate(otg, 1) if "FOR #slot := 1 TO #stagesPerCycle DO" in line)
+    assert passes[("RuckigOtg.scl", slots)] == 1     # the slot loop at stagesPerCycle = 1
     assert passes[("RuckigCalculator.scl", 26)] == 2099   # doubling an LREAL: the exponent range
 
 
