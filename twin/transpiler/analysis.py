@@ -7,25 +7,28 @@ from . import ast as A
 from .walk import exprs_of, root_name, walk_expr, walk_stmts
 
 
-def written_roots(stmts) -> set[str]:
-    """Variables (lower-case) that statements may write: assignment targets, FOR counters, call outputs and
-    in-outs (a structured input passed on as an input is not: the callee copies what it writes)."""
-    out = set()
+def written_places(stmts):
+    """Every operand statements may write: assignment targets, FOR counters, the arguments of call outputs and
+    in-outs, FB instances (a structured input passed on as an input is not: the callee copies what it writes)."""
     for s in walk_stmts(stmts):
         if isinstance(s, A.Assign):
-            out.add(root_name(s.target))
+            yield s.target
         elif isinstance(s, A.For):
-            out.add(root_name(s.var))
+            yield s.var
         for top in exprs_of(s):
             for e in walk_expr(top):
                 if isinstance(e, A.Call) and e.target is not None and e.target.kind in ("fc", "fb"):
                     for prm in e.target.info.params:
                         a = e.target.args.get(prm.name.lower())
                         if a is not None and prm.section != "VAR_INPUT":
-                            out.add(root_name(a.value))
+                            yield a.value
                     if e.target.kind == "fb":
-                        out.add(root_name(e.target.instance))
-    return {name for name in out if name is not None}
+                        yield e.target.instance
+
+
+def written_roots(stmts) -> set[str]:
+    """Variables (lower-case) that statements may write (written_places)."""
+    return {name for name in map(root_name, written_places(stmts)) if name is not None}
 
 
 def used_roots(stmts) -> set[str]:

@@ -177,8 +177,8 @@ class Evaluator:
 
 
 def _written_dbs(checked) -> set[str]:
-    """Lower names of the global DBs some block writes (assignment targets, call outputs and in-outs)."""
-    from ...walk import exprs_of, walk_expr, walk_stmts
+    """Lower names of the global DBs some block writes (analysis.written_places)."""
+    from ...analysis import written_places
 
     def db_of(x):
         while isinstance(x, (A.Member, A.Index, A.Slice)):
@@ -187,19 +187,5 @@ def _written_dbs(checked) -> set[str]:
             return x.sym[1].name.lower()
         return None
 
-    out = set()
-    for block in checked.code.values():
-        for s in walk_stmts(block.body):
-            if isinstance(s, A.Assign):
-                out.add(db_of(s.target))
-            for top in exprs_of(s):
-                for x in walk_expr(top):
-                    if isinstance(x, A.Call) and x.target is not None and x.target.kind in ("fc", "fb"):
-                        for p in x.target.info.params:
-                            arg = x.target.args.get(p.name.lower())
-                            if arg is not None and p.section != "VAR_INPUT":
-                                out.add(db_of(arg.value))
-                        if x.target.kind == "fb":
-                            out.add(db_of(x.target.instance))
-    out.discard(None)
-    return out
+    return {name for block in checked.code.values() for name in map(db_of, written_places(block.body))
+            if name is not None}
