@@ -111,6 +111,21 @@ class _Session:
         else:
             raise KeyboardInterrupt
 
+    @contextmanager
+    def held(self):
+        """Run the block with a Ctrl-C held until it is done, then raise the one held (none after an error)."""
+        self.busy = True
+        try:
+            yield
+        finally:
+            self.busy = False
+        self.raise_held()
+
+    def raise_held(self) -> None:
+        if self.interrupted:
+            self.interrupted = False
+            raise KeyboardInterrupt
+
     def finish(self) -> None:
         """Finalize the log; a Ctrl-C (or SIGTERM) arriving meanwhile is held until it is renamed."""
         self.busy = True
@@ -125,9 +140,7 @@ class _Session:
                 signal.signal(signal.SIGINT, self._previous_handler)
             if self.server is not None:
                 self.server.stop()
-        if self.interrupted:
-            self.interrupted = False
-            raise KeyboardInterrupt
+        self.raise_held()
 
 
 class McapRecorder:
@@ -174,14 +187,8 @@ class McapRecorder:
         if session.writer is not None or not self._close.alive:
             raise RuntimeError("McapRecorder.start called twice")
         session.defer_interrupts()
-        session.busy = True  # a log with metadata, attachments, channels and scene, or none
-        try:
+        with session.held():  # a log with metadata, attachments, channels and scene, or none
             self._open(info, model, data)
-        finally:
-            session.busy = False
-        if session.interrupted:
-            session.interrupted = False
-            raise KeyboardInterrupt
 
     def _open(self, info: RunInfo, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         session = self._session
@@ -296,9 +303,7 @@ class McapRecorder:
     def _after_cycles(self, stamp: int) -> None:
         """Raise the Ctrl-C held meanwhile; tell the live view the log time."""
         session = self._session
-        if session.interrupted:
-            session.interrupted = False
-            raise KeyboardInterrupt
+        session.raise_held()
         if session.server is not None:
             session.server.broadcast_time(stamp)
 
@@ -309,31 +314,18 @@ class McapRecorder:
         line = {"timestamp": time_json(stamp), "level": LOG_LEVELS[level], "message": message, "name": "ruckig-twin", "file": "", "line": 0}
         payload = json.dumps(line).encode()
         session = self._session
-        session.busy = True
-        try:
+        with session.held():
             self._log.log(payload, log_time=stamp)
             session.events += 1
-        finally:
-            session.busy = False
-        if session.interrupted:
-            session.interrupted = False
-            raise KeyboardInterrupt
 
     def io(self, time: float, inputs: dict[str, bool], outputs: dict[str, bool]) -> None:
         """An SCL program's digital inputs and outputs, on `/plc/io` (at the first cycle and each change)."""
-        session = self._session
-        session.busy = True
-        try:
+        stamp = log_time(time)
+        payload = json.dumps({"timestamp": time_json(stamp), "inputs": inputs, "outputs": outputs}).encode()
+        with self._session.held():
             if self._io is None:
                 self._io = self._json_channel(TOPIC_IO, IO_SCHEMA_NAME, io_schema(list(inputs), list(outputs)))
-            stamp = log_time(time)
-            message = {"timestamp": time_json(stamp), "inputs": inputs, "outputs": outputs}
-            self._io.log(json.dumps(message).encode(), log_time=stamp)
-        finally:
-            session.busy = False
-        if session.interrupted:
-            session.interrupted = False
-            raise KeyboardInterrupt
+            self._io.log(payload, log_time=stamp)
 
     def close(self) -> None:
         self._close()
