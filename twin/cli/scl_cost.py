@@ -52,7 +52,7 @@ def run_cost(args) -> int:
         return _write(args.write_bench_cases, bench_cases_source(args.dofs, args.seed, paths),
                       f"benchmark cases, {args.dofs} DoFs, seed {args.seed}")
     if args.budget is not None:
-        return run_bounded(args, paths, instrumented.checked)
+        return run_bounded(args, paths, instrumented)
     if args.bound:
         return run_bound(args, paths, instrumented.checked)
     calls = run_corpus(args.dofs, args.cases, args.seed, paths)
@@ -142,7 +142,7 @@ def run_bound(args, paths: tuple[str, ...], checked) -> int:
     return 0
 
 
-def run_bounded(args, paths: tuple[str, ...], checked) -> int:
+def run_bounded(args, paths: tuple[str, ...], instrumented) -> int:
     """`scl cost --budget`: the stagesPerCycle that fits the budget per CPU and the corpus run with it on --cpu,
     then the proven bound. Exit code 1 when not even one stage per call fits the corpus on --cpu."""
     from twin.cli.scl_bound import otg_bound, print_proven
@@ -151,7 +151,7 @@ def run_bounded(args, paths: tuple[str, ...], checked) -> int:
     if not args.budget > 0.0:
         print(f"--budget: must be > 0 [s], got {args.budget}", file=sys.stderr)
         return 2
-    most = _slots(paths, args.dofs)
+    most = _slots(instrumented.program, args.dofs)
     one = run_corpus(args.dofs, args.cases, args.seed, paths, stages_per_cycle=1)
     print(f"RuckigOtg bounded-cost mode, {args.dofs} DoFs, budget {args.budget * 1e3:.3f} ms per call: "
           f"{args.cases} corpus cases (seed {args.seed}), {most} slots per calculation")
@@ -164,7 +164,7 @@ def run_bounded(args, paths: tuple[str, ...], checked) -> int:
         mark = " <" if cpu == args.cpu else ""
         print(f"{CPU_NAMES[cpu]:<18} {worst * 1e3:>24.3f} {fitting[cpu] or 'none':>21} {latency:>16}{mark}")
     stages = fitting[args.cpu]
-    bound = otg_bound(checked, args.dofs, args.continuous)
+    bound = otg_bound(instrumented.checked, args.dofs, args.continuous)
     if not stages:
         print(f"\nno stagesPerCycle fits {args.budget * 1e3:.3f} ms on {CPU_NAMES[args.cpu]}: its most expensive "
               f"stage alone takes longer")
@@ -190,9 +190,7 @@ def _calculation_calls(slots: int, stages_per_cycle: int) -> int:
     return (slots + stages_per_cycle - 1) // stages_per_cycle
 
 
-def _slots(paths: tuple[str, ...], dofs: int) -> int:
+def _slots(program, dofs: int) -> int:
     """Slots of a bounded calculation: the start, the stages of "RuckigCalculateStage", the extrema and the
     takeover."""
-    from twin.transpiler import load_program
-
-    return load_program(*paths).call("RuckigCalculateStageCount", n=dofs)["RET_VAL"] + 3
+    return program.call("RuckigCalculateStageCount", n=dofs)["RET_VAL"] + 3
